@@ -1,0 +1,257 @@
+//! Catalog entry types. Field names carry their units.
+
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+
+/// Where an entry's numbers come from.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Provenance {
+    /// The datasheet, vendor page or secondary source the numbers come from.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub source: Option<String>,
+    /// True when the whole entry is an estimate with no source.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub estimate: bool,
+    /// Names of fields that the source did not give and that are estimates.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub estimated: Vec<String>,
+}
+
+/// A unit price valid from a quantity upwards.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PriceBreak {
+    /// Smallest order quantity for this price.
+    pub qty: u32,
+    /// Unit price, US dollars.
+    pub usd: f64,
+}
+
+/// Servo performance at one supply voltage.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ServoRating {
+    /// Supply voltage, V.
+    pub volts: f64,
+    /// Stall torque, kg·cm (the unit datasheets use; 1 kg·cm = 0.0980665 N·m).
+    pub stall_torque_kg_cm: f64,
+    /// No-load speed, seconds per 60° of output travel.
+    pub speed_s_per_60deg: f64,
+    /// No-load running current, mA.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub running_current_ma: Option<f64>,
+    /// Idle current, mA.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub idle_current_ma: Option<f64>,
+}
+
+/// A hobby servo. Body frame: length along the case's long side, width
+/// across, height from the case bottom (z = 0) towards the output shaft.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Servo {
+    /// Catalog key (lower case, e.g. `hs55`).
+    pub name: String,
+    /// Maker and model.
+    pub model: String,
+    /// Case length × width × height without ears or shaft, mm.
+    pub body_mm: [f64; 3],
+    /// Mass, g.
+    pub mass_g: f64,
+    /// Mounting ear span end to end along the length, mm.
+    pub ear_span_mm: f64,
+    /// Ear thickness, mm.
+    pub ear_thickness_mm: f64,
+    /// Height of the ears' underside above the case bottom, mm.
+    pub ear_underside_z_mm: f64,
+    /// Mounting hole diameter in the ears, mm.
+    pub mount_hole_diameter_mm: f64,
+    /// Output shaft centre from the near end of the case, mm.
+    pub shaft_from_near_end_mm: f64,
+    /// Top of the output spline above the case bottom, mm.
+    pub shaft_top_z_mm: f64,
+    /// Horn radius from the shaft to the push-rod hole, mm.
+    pub horn_radius_mm: f64,
+    /// Output travel either side of neutral, degrees.
+    pub travel_deg: f64,
+    /// Performance at each rated voltage, lowest voltage first.
+    pub ratings: Vec<ServoRating>,
+    /// Stall current, A.
+    pub stall_current_a: f64,
+    /// Gear train material.
+    pub gears: String,
+    /// Unit price by quantity.
+    pub price_usd: Vec<PriceBreak>,
+    /// Trust of the numbers.
+    #[serde(flatten)]
+    pub provenance: Provenance,
+}
+
+/// A battery pack.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Battery {
+    /// Catalog key.
+    pub name: String,
+    /// Maker and model.
+    pub model: String,
+    /// Series cell count.
+    pub cells: u32,
+    /// Nominal voltage, V.
+    pub nominal_v: f64,
+    /// Capacity, mAh.
+    pub capacity_mah: f64,
+    /// Continuous discharge rating, C.
+    pub c_rating: f64,
+    /// Length × width × height, mm.
+    pub body_mm: [f64; 3],
+    /// Mass, g.
+    pub mass_g: f64,
+    /// Unit price by quantity.
+    pub price_usd: Vec<PriceBreak>,
+    /// Trust of the numbers.
+    #[serde(flatten)]
+    pub provenance: Provenance,
+}
+
+/// A control board, populated.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Board {
+    /// Catalog key.
+    pub name: String,
+    /// Description.
+    pub model: String,
+    /// Length × width × height including components, mm.
+    pub body_mm: [f64; 3],
+    /// Mass, g.
+    pub mass_g: f64,
+    /// Input voltage range, V.
+    pub input_v: [f64; 2],
+    /// Regulated output, V.
+    pub output_v: f64,
+    /// Parts on the board with their counts (bill of materials).
+    pub parts: BTreeMap<String, u32>,
+    /// Unit price of the populated board by quantity.
+    pub price_usd: Vec<PriceBreak>,
+    /// Trust of the numbers.
+    #[serde(flatten)]
+    pub provenance: Provenance,
+}
+
+/// A toggle switch.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Switch {
+    /// Catalog key.
+    pub name: String,
+    /// Description.
+    pub model: String,
+    /// Body length × width × height, mm.
+    pub body_mm: [f64; 3],
+    /// How far the lever stands out of the body, mm.
+    pub lever_length_mm: f64,
+    /// Lever diameter, mm.
+    pub lever_diameter_mm: f64,
+    /// Mass, g.
+    pub mass_g: f64,
+    /// Unit price by quantity.
+    pub price_usd: Vec<PriceBreak>,
+    /// Trust of the numbers.
+    #[serde(flatten)]
+    pub provenance: Provenance,
+}
+
+/// A piece of purchased hardware.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Hardware {
+    /// Catalog key.
+    pub name: String,
+    /// Description.
+    pub model: String,
+    /// What it is: screw, nut, ball_link, ball_stud, rod, tie.
+    pub kind: String,
+    /// Major (thread or rod) diameter, mm.
+    pub diameter_mm: f64,
+    /// Length, mm (0 where it does not apply).
+    pub length_mm: f64,
+    /// Mass, g.
+    pub mass_g: f64,
+    /// Unit price by quantity.
+    pub price_usd: Vec<PriceBreak>,
+    /// Trust of the numbers.
+    #[serde(flatten)]
+    pub provenance: Provenance,
+}
+
+/// A material for parts or tooling.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Material {
+    /// Catalog key.
+    pub name: String,
+    /// Trade name.
+    pub model: String,
+    /// `casting` (parts) or `tooling` (mold blocks).
+    pub kind: String,
+    /// Density, kg/m³.
+    pub density_kg_m3: f64,
+    /// Tensile strength, MPa, where known.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tensile_mpa: Option<f64>,
+    /// Price, US dollars per kg.
+    pub price_usd_per_kg: f64,
+    /// Trust of the numbers.
+    #[serde(flatten)]
+    pub provenance: Provenance,
+}
+
+/// The whole catalog, keyed by kind then by name (sorted, so listings and
+/// outputs are deterministic).
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Catalog {
+    /// Servos by name.
+    #[serde(default)]
+    pub servos: BTreeMap<String, Servo>,
+    /// Batteries by name.
+    #[serde(default)]
+    pub batteries: BTreeMap<String, Battery>,
+    /// Control boards by name.
+    #[serde(default)]
+    pub boards: BTreeMap<String, Board>,
+    /// Switches by name.
+    #[serde(default)]
+    pub switches: BTreeMap<String, Switch>,
+    /// Hardware by name.
+    #[serde(default)]
+    pub hardware: BTreeMap<String, Hardware>,
+    /// Materials by name.
+    #[serde(default)]
+    pub materials: BTreeMap<String, Material>,
+}
+
+impl Servo {
+    /// The rating at the highest voltage not above `volts` (or the lowest
+    /// rating when all are above it).
+    pub fn rating_at(&self, volts: f64) -> &ServoRating {
+        self.ratings
+            .iter()
+            .filter(|r| r.volts <= volts + 1e-9)
+            .last()
+            .unwrap_or(&self.ratings[0])
+    }
+}
+
+/// Unit price at an order quantity: the break with the largest `qty` not
+/// above it (the first break when the quantity is below all).
+pub fn unit_price(breaks: &[PriceBreak], qty: u32) -> f64 {
+    breaks
+        .iter()
+        .filter(|b| b.qty <= qty)
+        .max_by_key(|b| b.qty)
+        .or(breaks.first())
+        .map_or(0.0, |b| b.usd)
+}

@@ -1,0 +1,1 @@
+//! Stage: checks (being written).

@@ -1,0 +1,94 @@
+//! Command-line definitions and the mapping of outcomes to exit codes.
+//!
+//! Exit codes: 0 success; 1 a failure that is not the input's fault (an
+//! output could not be written); 2 bad input (unknown component, malformed
+//! file, value out of range), with a one-line message naming the field, the
+//! value and what is allowed, and nothing written; 3 a design check failed
+//! under `--strict`.
+
+mod build;
+mod catalog;
+mod design_flags;
+
+pub use design_flags::DesignFlags;
+
+use clap::{Parser, Subcommand};
+
+/// modgen: designs a molded snake-robot module around the parts you pick.
+#[derive(Debug, Parser)]
+#[command(name = "modgen", version, about, long_about = None)]
+pub struct Cli {
+    /// What to do.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// The subcommands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Build the module: part STLs, mass properties, URDF and reports.
+    Build(build::BuildArgs),
+    /// List or show catalog entries.
+    Catalog(catalog::CatalogArgs),
+}
+
+/// A failure with its exit code; the message is printed once, prefixed
+/// with `modgen: `.
+#[derive(Debug)]
+pub enum CliError {
+    /// Bad input: exit code 2.
+    Input(String),
+    /// A design check failed under `--strict`: exit code 3.
+    Strict(String),
+    /// Anything else (I/O): exit code 1.
+    Failed(String),
+}
+
+impl CliError {
+    fn code(&self) -> i32 {
+        match self {
+            CliError::Input(_) => 2,
+            CliError::Strict(_) => 3,
+            CliError::Failed(_) => 1,
+        }
+    }
+    fn message(&self) -> &str {
+        match self {
+            CliError::Input(m) | CliError::Strict(m) | CliError::Failed(m) => m,
+        }
+    }
+}
+
+impl From<crate::design::DesignError> for CliError {
+    fn from(e: crate::design::DesignError) -> Self {
+        CliError::Input(e.to_string())
+    }
+}
+
+impl From<crate::catalog::CatalogError> for CliError {
+    fn from(e: crate::catalog::CatalogError) -> Self {
+        CliError::Input(e.to_string())
+    }
+}
+
+/// Prints `value` as one JSON document on stdout.
+pub(crate) fn print_json<T: serde::Serialize>(value: &T) -> Result<(), CliError> {
+    let text = serde_json::to_string_pretty(value).map_err(|e| CliError::Failed(e.to_string()))?;
+    println!("{text}");
+    Ok(())
+}
+
+/// Runs a parsed command line and returns the process exit code.
+pub fn run(cli: Cli) -> i32 {
+    let result = match cli.command {
+        Command::Build(args) => build::run(args),
+        Command::Catalog(args) => catalog::run(args),
+    };
+    match result {
+        Ok(()) => 0,
+        Err(e) => {
+            eprintln!("modgen: {}", e.message());
+            e.code()
+        }
+    }
+}

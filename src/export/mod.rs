@@ -1,0 +1,1 @@
+//! Stage: export (being written).

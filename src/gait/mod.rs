@@ -1,0 +1,1 @@
+//! Stage: gait (being written).

@@ -1,0 +1,39 @@
+//! # modgen
+//!
+//! Designs a molded snake-robot module around the components a user picks and
+//! produces what is needed to build it and to judge whether it will walk.
+//!
+//! ## Architecture
+//! One module per pipeline stage. Data flows one way: each stage takes plain
+//! data produced by earlier stages and returns plain data; no stage reaches
+//! into another's internals and there is no global state.
+//!
+//! | stage | module | takes | gives |
+//! |---|---|---|---|
+//! | inputs | [`catalog`], [`design`] | built-in and user TOML, flags | [`design::ResolvedDesign`] |
+//! | geometry kernel | [`geometry`] | primitives, booleans | watertight [`geometry::Mesh`] solids |
+//! | parts | [`parts`] | a resolved design | [`parts::ModuleParts`]: meshes, component placements, features |
+//! | mass properties | [`mass`] | parts and components | [`mass::MassReport`] per part, module and gait link |
+//! | checks | [`checks`] | parts, mass | numbered pass/fail checks |
+//! | gait | [`gait`] | link mass, length, inertia, joint range | torques, effort, speed |
+//! | exports | [`export`] | everything above | STL, JSON, URDF, written atomically |
+//!
+//! [`pipeline`] runs the stages in order for `modgen build`; [`cli`] holds the
+//! argument definitions and the mapping of errors to exit codes.
+//!
+//! ## Units
+//! Millimetres inside geometry and in STL files; SI (kg, m, kg·m², N·m, s)
+//! in mass properties, the gait model and every JSON field, whose names carry
+//! the unit (`mass_kg`, `com_m`).
+#![warn(missing_docs)]
+
+pub mod catalog;
+pub mod checks;
+pub mod cli;
+pub mod design;
+pub mod export;
+pub mod gait;
+pub mod geometry;
+pub mod mass;
+pub mod parts;
+pub mod pipeline;

@@ -1,0 +1,278 @@
+//! Plain data the parts stage hands to later stages. Lengths in mm in the
+//! module frame: x along the body towards the head, y to the side, z up, the
+//! U-joint centre at the origin, pitch axis along y, yaw axis along z.
+
+use crate::geometry::{Aabb, Axis, Mesh};
+use nalgebra::{Point3, Vector3};
+use serde::Serialize;
+
+/// Which molded part.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum PartKind {
+    /// Tail-side casing half (x < 0): carries the yaw servo and the battery,
+    /// pitch yoke lugs, male alignment boss at the tail end.
+    Casing1,
+    /// Head-side casing half (x > 0): carries the pitch servo, board and
+    /// switch, yaw yoke lugs, female alignment socket at the head end.
+    Casing2,
+    /// The U-joint cross formed in the second shot.
+    Cross,
+}
+
+impl PartKind {
+    /// File stem of the part's STL and its name in `mass.json`.
+    pub fn file_stem(self) -> &'static str {
+        match self {
+            PartKind::Casing1 => "casing_1",
+            PartKind::Casing2 => "casing_2",
+            PartKind::Cross => "ujoint_cross",
+        }
+    }
+}
+
+/// How a feature of a molded part is made.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum FeatureKind {
+    /// Formed by the two mold halves along the parting direction.
+    Molded,
+    /// Formed by the stage-1 split core (the U-joint pin bores).
+    SplitCore,
+    /// Formed by the stage-1 side core (the female alignment socket).
+    SideCore,
+    /// Drilled after molding (mounting holes), not formed by the mold.
+    Drilled,
+}
+
+/// A named feature and the region of the part it occupies. Moldability
+/// checks excuse undercuts inside the region of a core or drilled feature.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Feature {
+    /// What it is, e.g. `pitch_bore_left`.
+    pub name: String,
+    /// How it is made.
+    pub kind: FeatureKind,
+    /// Region it occupies, mm (slightly larger than the cut).
+    #[serde(skip)]
+    pub region: Aabb,
+    /// Direction a core or drill moves along, where it has one.
+    #[serde(skip)]
+    pub axis: Option<Axis>,
+}
+
+/// The pull direction of a two-piece mold: the halves separate along
+/// `+pull` and `-pull`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct PartingDirection {
+    /// Unit pull vector.
+    #[serde(skip)]
+    pub pull: Vector3<f64>,
+    /// Height of the parting plane along `pull`, mm.
+    pub plane_mm: f64,
+}
+
+/// One molded part.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Part {
+    /// Which part.
+    pub kind: PartKind,
+    /// The solid, mm, watertight.
+    pub mesh: Mesh,
+    /// Cores, drilled holes and other features with their regions.
+    pub features: Vec<Feature>,
+    /// The stage-1 (casings) or stage-2 (cross) parting direction.
+    pub parting: PartingDirection,
+}
+
+/// Which casing half carries a component.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Carrier {
+    /// Tail-side half.
+    Casing1,
+    /// Head-side half.
+    Casing2,
+}
+
+impl Carrier {
+    /// The part that carries.
+    pub fn part(self) -> PartKind {
+        match self {
+            Carrier::Casing1 => PartKind::Casing1,
+            Carrier::Casing2 => PartKind::Casing2,
+        }
+    }
+}
+
+/// What kind of purchased component.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ComponentKind {
+    /// A joint servo.
+    Servo,
+    /// The battery pack.
+    Battery,
+    /// The control board.
+    Board,
+    /// The power switch.
+    Switch,
+}
+
+/// A purchased component placed in its pocket.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlacedComponent {
+    /// Role in the module, e.g. `servo_pitch`.
+    pub name: String,
+    /// Catalog entry name.
+    pub catalog_name: String,
+    /// Kind.
+    pub kind: ComponentKind,
+    /// Casing half that holds it.
+    pub carrier: Carrier,
+    /// Its envelope solid (body plus ears, shaft or lever), mm.
+    pub envelope: Mesh,
+    /// The main body box, mm (what the mass model fills).
+    pub body: Aabb,
+    /// The pocket's main box, mm (body plus the clearance each side).
+    pub pocket: Aabb,
+    /// Mass, kg.
+    pub mass_kg: f64,
+}
+
+/// A U-joint axis.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum JointAxis {
+    /// Rotation about y between casing 1 and the cross: vertical bending,
+    /// the axis the rectilinear gait drives.
+    Pitch,
+    /// Rotation about z between the cross and casing 2: steering.
+    Yaw,
+}
+
+impl JointAxis {
+    /// Axis direction in the module frame.
+    pub fn direction(self) -> Vector3<f64> {
+        match self {
+            JointAxis::Pitch => Vector3::y(),
+            JointAxis::Yaw => Vector3::z(),
+        }
+    }
+    /// The part that turns about this axis relative to the cross (the other
+    /// casing half turns with the cross).
+    pub fn moving_part(self) -> PartKind {
+        match self {
+            JointAxis::Pitch => PartKind::Casing1,
+            JointAxis::Yaw => PartKind::Casing2,
+        }
+    }
+}
+
+/// A push-rod linkage: servo horn → rod with a ball link at each end →
+/// lever point on the other casing half. Given at the neutral pose.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PushRod {
+    /// Joint it drives.
+    pub axis: JointAxis,
+    /// Name of the servo component driving it.
+    pub servo: String,
+    /// Half carrying the servo.
+    pub servo_carrier: Carrier,
+    /// Servo output shaft centre in the horn plane, mm.
+    #[serde(skip)]
+    pub shaft_center_mm: Point3<f64>,
+    /// Unit shaft axis (horn turns about it).
+    #[serde(skip)]
+    pub shaft_axis: Vector3<f64>,
+    /// Horn radius to the ball link, mm.
+    pub horn_radius_mm: f64,
+    /// Unit direction from the shaft to the horn's ball link at neutral.
+    #[serde(skip)]
+    pub horn_neutral_dir: Vector3<f64>,
+    /// Lever point (ball link centre) on the other half at neutral, mm.
+    #[serde(skip)]
+    pub lever_point_mm: Point3<f64>,
+    /// Half carrying the lever point.
+    pub lever_carrier: Carrier,
+    /// Ball-centre to ball-centre rod length, mm.
+    pub rod_length_mm: f64,
+    /// Rod diameter, mm.
+    pub rod_diameter_mm: f64,
+    /// Servo travel either side of neutral, degrees.
+    pub servo_travel_deg: f64,
+}
+
+impl PushRod {
+    /// Horn ball-link centre at neutral, mm.
+    pub fn horn_point_mm(&self) -> Point3<f64> {
+        self.shaft_center_mm + self.horn_neutral_dir * self.horn_radius_mm
+    }
+}
+
+/// Key dimensions of the laid-out module, mm.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ModuleLayout {
+    /// Pitch-axis to pitch-axis spacing of assembled modules: the gait link length.
+    pub link_length_mm: f64,
+    /// Casing 1 extent along x (tail end, joint end).
+    pub casing_1_x_mm: [f64; 2],
+    /// Casing 2 extent along x (joint end, head end).
+    pub casing_2_x_mm: [f64; 2],
+    /// Casing body width along y.
+    pub body_width_mm: f64,
+    /// Casing body extent along z (bottom, top).
+    pub body_z_mm: [f64; 2],
+    /// Width over the push-rods and horns along y.
+    pub width_over_rods_mm: f64,
+    /// Half edge of the cross's centre block.
+    pub cross_half_size_mm: f64,
+    /// U-joint pin radius.
+    pub pin_radius_mm: f64,
+    /// Bore radius in the lugs.
+    pub bore_radius_mm: f64,
+    /// Distance from the joint centre to a lug's inner face.
+    pub lug_inner_mm: f64,
+    /// Lug thickness along its pin axis.
+    pub lug_thickness_mm: f64,
+    /// Radius of the rounded lug end around its pin axis.
+    pub lug_end_radius_mm: f64,
+    /// Distance from the joint centre to casing 1's body (x = -this).
+    pub casing_1_clear_mm: f64,
+    /// Distance from the joint centre to casing 2's body (x = +this).
+    pub casing_2_clear_mm: f64,
+    /// Length the male alignment boss stands out of casing 1's tail face.
+    pub boss_length_mm: f64,
+}
+
+/// Everything the parts stage produces for one module.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ModuleParts {
+    /// Tail-side casing half.
+    pub casing_1: Part,
+    /// Head-side casing half.
+    pub casing_2: Part,
+    /// U-joint cross.
+    pub cross: Part,
+    /// Purchased components in their pockets.
+    pub components: Vec<PlacedComponent>,
+    /// The two push-rod linkages (pitch, yaw).
+    pub rods: Vec<PushRod>,
+    /// Key dimensions.
+    pub layout: ModuleLayout,
+}
+
+impl ModuleParts {
+    /// The three molded parts in a fixed order.
+    pub fn parts(&self) -> [&Part; 3] {
+        [&self.casing_1, &self.casing_2, &self.cross]
+    }
+    /// The part of a kind.
+    pub fn part(&self, kind: PartKind) -> &Part {
+        match kind {
+            PartKind::Casing1 => &self.casing_1,
+            PartKind::Casing2 => &self.casing_2,
+            PartKind::Cross => &self.cross,
+        }
+    }
+}

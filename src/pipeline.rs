@@ -1,0 +1,1 @@
+//! Runs the stages of `modgen build` in order.
