@@ -1,7 +1,10 @@
 //! `modgen build`.
 
-use super::{CliError, DesignFlags};
+use super::{print_json, CliError, DesignFlags};
+use crate::export::{build_files, write_atomically};
+use crate::pipeline::build;
 use clap::Args;
+use serde_json::json;
 use std::path::PathBuf;
 
 /// Arguments of `modgen build`.
@@ -21,6 +24,54 @@ pub struct BuildArgs {
 /// Runs `modgen build`.
 pub fn run(args: BuildArgs) -> Result<(), CliError> {
     let (_catalog, design) = args.design.resolve()?;
-    let _ = (design, args.out, args.json);
-    Err(CliError::Failed("build pipeline is being written".into()))
+    let output = build(&design).map_err(|e| CliError::Failed(format!("geometry: {e}")))?;
+    let files = build_files(&output).map_err(CliError::Failed)?;
+    let written = write_atomically(&args.out, &files)
+        .map_err(|e| CliError::Failed(format!("cannot write output: {e}")))?;
+    let summary = output.summary();
+    if args.json {
+        let paths: Vec<String> = written.iter().map(|p| p.display().to_string()).collect();
+        return print_json(
+            &json!({ "summary": summary, "mass": output.mass_feed(), "written": paths }),
+        );
+    }
+    println!(
+        "modgen build: servo {}, battery {}, material {}",
+        summary.servo, summary.battery, summary.material
+    );
+    for p in &output.mass.parts {
+        println!(
+            "  {:<13} volume {:>8.2} cm3  mass {:>6.1} g",
+            p.name,
+            p.volume_m3.unwrap_or(0.0) * 1e6,
+            p.mass_kg * 1e3
+        );
+    }
+    let m = &output.mass;
+    println!(
+        "  module mass {:.1} g ({:.1} g molded, {:.1} g components; {:.1}x the 15 g thin-rod guess)",
+        m.module.mass_kg * 1e3,
+        m.module.parts_mass_kg * 1e3,
+        m.module.components_mass_kg * 1e3,
+        m.module.ratio_to_thin_rod_guess
+    );
+    println!(
+        "  link: length {:.1} mm, mass {:.1} g, I_zz {:.3e} kg m2 (thin rod {:.3e})",
+        m.link.length_m * 1e3,
+        m.link.mass_kg * 1e3,
+        m.link.izz_kg_m2,
+        m.link.izz_thin_rod_kg_m2
+    );
+    println!(
+        "  envelope: {:.1} mm wide over the push-rods, {:.1} mm high, frontal bounding section {:.1} cm2",
+        summary.width_over_rods_m * 1e3,
+        summary.height_m * 1e3,
+        summary.frontal_section_bbox_m2 * 1e4
+    );
+    println!(
+        "  wrote {} files below {}",
+        written.len(),
+        args.out.display()
+    );
+    Ok(())
 }

@@ -1,0 +1,276 @@
+//! End-to-end tests of `modgen build`: outputs, independent validators,
+//! determinism.
+
+mod common;
+use common::*;
+use serde_json::Value;
+use std::process::Command;
+
+fn build_reference(name: &str) -> std::path::PathBuf {
+    let dir = scratch(name);
+    let out = modgen(&["build", "--servo", "hs55", "--out", dir.to_str().unwrap()]);
+    assert!(
+        out.status.success(),
+        "build failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    dir
+}
+
+fn mass_json(dir: &std::path::Path) -> Value {
+    serde_json::from_slice(&std::fs::read(dir.join("reports/mass.json")).unwrap()).unwrap()
+}
+
+#[test]
+fn build_writes_every_output() {
+    let dir = build_reference("build_writes_every_output");
+    for f in [
+        "parts/casing_1.stl",
+        "parts/casing_2.stl",
+        "parts/ujoint_cross.stl",
+        "parts/module.stl",
+        "reports/mass.json",
+        "reports/robot.urdf",
+    ] {
+        assert!(dir.join(f).is_file(), "missing {f}");
+    }
+    // No temporary files left behind by the atomic writer.
+    assert!(files_below(&dir).iter().all(|p| !p
+        .file_name()
+        .unwrap()
+        .to_string_lossy()
+        .contains(".tmp-")));
+}
+
+#[test]
+fn mass_json_names_match_stl_files_and_carry_units() {
+    let dir = build_reference("mass_json_names");
+    let m = mass_json(&dir);
+    for p in m["parts"].as_array().unwrap() {
+        let name = p["name"].as_str().unwrap();
+        assert!(dir.join(format!("parts/{name}.stl")).is_file(), "{name}");
+        assert!(p["volume_m3"].as_f64().unwrap() > 0.0);
+        assert_eq!(p["inertia_kg_m2"].as_array().unwrap().len(), 3);
+        assert_eq!(p["com_m"].as_array().unwrap().len(), 3);
+    }
+    let link = &m["link"];
+    for key in ["length_m", "mass_kg", "izz_kg_m2", "izz_thin_rod_kg_m2"] {
+        assert!(link[key].as_f64().unwrap() > 0.0, "{key}");
+    }
+}
+
+#[test]
+fn reference_meets_the_envelope_targets() {
+    let dir = scratch("reference_targets");
+    let out = modgen(&[
+        "build",
+        "--servo",
+        "hs55",
+        "--json",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(out.status.success());
+    let doc: Value = serde_json::from_slice(&out.stdout).expect("exactly one JSON document");
+    let s = &doc["summary"];
+    assert!(s["width_over_rods_m"].as_f64().unwrap() <= 0.052, "{s}");
+    assert!(
+        s["frontal_section_bbox_m2"].as_f64().unwrap() <= 36e-4,
+        "{s}"
+    );
+    let l = s["link_length_m"].as_f64().unwrap();
+    assert!((0.10..=0.14).contains(&l), "link length {l}");
+    // Computed, not assumed: two servos, battery, board, switch and urethane.
+    let module = s["module_mass_kg"].as_f64().unwrap();
+    assert!(module > 3.0 * 0.015, "module mass {module}");
+    assert_eq!(doc["written"].as_array().unwrap().len(), 6);
+}
+
+#[test]
+fn stl_files_reread_by_stl_io_are_closed_and_match_mass_json_volumes() {
+    let dir = build_reference("stl_reread");
+    let m = mass_json(&dir);
+    for p in m["parts"].as_array().unwrap() {
+        let name = p["name"].as_str().unwrap();
+        let bytes = std::fs::read(dir.join(format!("parts/{name}.stl"))).unwrap();
+        let mesh = stl_io::read_stl(&mut std::io::Cursor::new(&bytes)).unwrap();
+        mesh.validate().unwrap_or_else(|e| panic!("{name}: {e}"));
+        assert_eq!(bytes.len(), 84 + 50 * mesh.faces.len());
+        let back = modgen::export::read_stl(&bytes).unwrap();
+        let r = modgen::geometry::check_solid(name, &back).unwrap();
+        let v = p["volume_m3"].as_f64().unwrap();
+        assert!(
+            (r.volume_mm3 * 1e-9 - v).abs() < 1e-6 * v,
+            "{name}: {} vs {v}",
+            r.volume_mm3 * 1e-9
+        );
+    }
+}
+
+#[test]
+fn admesh_reports_no_open_edges_on_the_reference_parts() {
+    require_tool("admesh");
+    let dir = build_reference("admesh");
+    for name in ["casing_1", "casing_2", "ujoint_cross"] {
+        let out = Command::new("admesh")
+            .arg("--exact")
+            .arg(dir.join(format!("parts/{name}.stl")))
+            .output()
+            .unwrap();
+        let text = String::from_utf8_lossy(&out.stdout);
+        let field = |label: &str| -> i64 {
+            let line = text
+                .lines()
+                .find(|l| l.trim_start().starts_with(label))
+                .unwrap_or_else(|| panic!("{label} missing:\n{text}"));
+            line.split(':')
+                .nth(1)
+                .unwrap()
+                .split_whitespace()
+                .next()
+                .unwrap()
+                .parse()
+                .unwrap()
+        };
+        for label in [
+            "Edges fixed",
+            "Facets removed",
+            "Facets added",
+            "Backwards edges",
+            "Degenerate facets",
+        ] {
+            assert_eq!(field(label), 0, "{name}: {label}\n{text}");
+        }
+    }
+}
+
+#[test]
+fn trimesh_agrees_with_our_mass_properties() {
+    require_tool("python3");
+    let dir = build_reference("trimesh");
+    let m = mass_json(&dir);
+    let density = 1150.0; // ie-72dc, the reference casting urethane
+    let stls: Vec<String> = ["casing_1", "casing_2", "ujoint_cross"]
+        .iter()
+        .map(|n| dir.join(format!("parts/{n}.stl")).display().to_string())
+        .collect();
+    let script = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/validators/trimesh_mass.py"
+    );
+    let out = Command::new("python3")
+        .arg(script)
+        .arg(density.to_string())
+        .args(&stls)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "trimesh failed (run bash .ci/setup): {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let theirs: Value = serde_json::from_slice(&out.stdout).unwrap();
+    for p in m["parts"].as_array().unwrap() {
+        let name = p["name"].as_str().unwrap();
+        let t = &theirs[name];
+        assert_eq!(t["watertight"], true, "{name}");
+        assert_eq!(t["winding_consistent"], true, "{name}");
+        let (v_ours, v_theirs) = (
+            p["volume_m3"].as_f64().unwrap(),
+            t["volume_m3"].as_f64().unwrap(),
+        );
+        assert!(
+            (v_ours - v_theirs).abs() < 1e-5 * v_ours,
+            "{name} volume {v_ours} vs {v_theirs}"
+        );
+        for k in 0..3 {
+            let (a, b) = (
+                p["com_m"][k].as_f64().unwrap(),
+                t["com_m"][k].as_f64().unwrap(),
+            );
+            assert!((a - b).abs() < 1e-7, "{name} com[{k}] {a} vs {b}");
+        }
+        let scale = p["inertia_kg_m2"][0][0].as_f64().unwrap().abs();
+        for i in 0..3 {
+            for j in 0..3 {
+                let (a, b) = (
+                    p["inertia_kg_m2"][i][j].as_f64().unwrap(),
+                    t["inertia_kg_m2"][i][j].as_f64().unwrap(),
+                );
+                assert!(
+                    (a - b).abs() < 1e-4 * scale,
+                    "{name} I[{i}][{j}] {a} vs {b}"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn check_urdf_accepts_the_robot() {
+    require_tool("check_urdf");
+    let dir = build_reference("urdf");
+    let out = Command::new("check_urdf")
+        .arg(dir.join("reports/robot.urdf"))
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{text}{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(text.contains("root Link: segment_0"), "{text}");
+    // 6 modules: 6 pitch and 6 yaw joints, 13 links.
+    let urdf = std::fs::read_to_string(dir.join("reports/robot.urdf")).unwrap();
+    assert_eq!(urdf.matches("type=\"revolute\"").count(), 12);
+    assert_eq!(urdf.matches("<link name=").count(), 13);
+}
+
+#[test]
+fn same_inputs_give_byte_identical_outputs() {
+    let a = build_reference("determinism_a");
+    let b = build_reference("determinism_b");
+    let (fa, fb) = (files_below(&a), files_below(&b));
+    assert_eq!(fa.len(), fb.len());
+    for (x, y) in fa.iter().zip(&fb) {
+        assert_eq!(x.strip_prefix(&a).unwrap(), y.strip_prefix(&b).unwrap());
+        assert!(
+            std::fs::read(x).unwrap() == std::fs::read(y).unwrap(),
+            "{} differs",
+            x.display()
+        );
+    }
+}
+
+#[test]
+fn a_bigger_servo_makes_a_bigger_module() {
+    let dir = scratch("bigger_servo");
+    let cat = dir.join("big.toml");
+    std::fs::write(&cat, include_str!("data/big_servo.toml")).unwrap();
+    let run = |servo: &str| -> Value {
+        let out = modgen(&[
+            "build",
+            "--catalog",
+            cat.to_str().unwrap(),
+            "--servo",
+            servo,
+            "--json",
+            "--out",
+            dir.to_str().unwrap(),
+        ]);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        serde_json::from_slice::<Value>(&out.stdout).unwrap()["summary"].clone()
+    };
+    let (small, big) = (run("hs55"), run("mid-servo"));
+    for key in ["width_over_rods_m", "link_length_m", "module_mass_kg"] {
+        assert!(
+            big[key].as_f64().unwrap() > small[key].as_f64().unwrap(),
+            "{key}: {big} vs {small}"
+        );
+    }
+}
