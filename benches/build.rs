@@ -1,0 +1,43 @@
+//! The geometry-and-mass stage of `modgen build` for the reference design,
+//! with a single boolean as a baseline measured in the same run (these
+//! machines are noisy: compare the ratio, not the absolute figure).
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use modgen::catalog::load_builtin;
+use modgen::design::{resolve, DesignInput};
+use modgen::geometry::{cuboid, cylinder_between, difference, Axis};
+use nalgebra::Point3;
+use std::hint::black_box;
+
+fn bench(c: &mut Criterion) {
+    let catalog = load_builtin().unwrap();
+    let design = resolve(&DesignInput::default(), &catalog).unwrap();
+    let plate = cuboid(Point3::new(0.0, 0.0, 0.0), Point3::new(40.0, 30.0, 8.0)).unwrap();
+    let hole = cylinder_between(Axis::Z, Point3::new(12.0, 15.0, 0.0), 5.0, -1.0, 9.0).unwrap();
+    c.bench_function("baseline: box minus cylinder", |b| {
+        b.iter(|| difference(black_box(&plate), black_box(&hole)).unwrap())
+    });
+    c.bench_function("resolve design (catalog + validation)", |b| {
+        b.iter(|| {
+            resolve(
+                black_box(&DesignInput::default()),
+                black_box(&load_builtin().unwrap()),
+            )
+            .unwrap()
+        })
+    });
+    c.bench_function("parts: build_module", |b| {
+        b.iter(|| modgen::parts::build_module(black_box(&design)).unwrap())
+    });
+    c.bench_function(
+        "geometry + watertight checks + mass (pipeline::build)",
+        |b| b.iter(|| modgen::pipeline::build(black_box(&design)).unwrap()),
+    );
+    let out = modgen::pipeline::build(&design).unwrap();
+    c.bench_function("render output files (STL, JSON, URDF)", |b| {
+        b.iter(|| modgen::export::build_files(black_box(&out)).unwrap())
+    });
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);
