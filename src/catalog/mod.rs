@@ -10,8 +10,10 @@
 
 mod error;
 mod load;
+mod pairing;
 mod types;
 
 pub use error::CatalogError;
-pub use load::{load_builtin, load_with_user_file, parse_catalog};
+pub use load::{estimable_fields, load_builtin, load_with_user_file, parse_catalog, MATERIAL_KINDS};
+pub use pairing::pairing_warnings;
 pub use types::*;

@@ -194,7 +194,8 @@ pub struct Material {
     pub name: String,
     /// Trade name.
     pub model: String,
-    /// `casting` (parts) or `tooling` (mold blocks).
+    /// `casting` (parts), `tooling` (mold blocks) or `injection` (production
+    /// resins, for costing only; a design's part material must be `casting`).
     pub kind: String,
     /// Density, kg/m³.
     pub density_kg_m3: f64,
