@@ -46,12 +46,47 @@ fn kinds(cat: &Catalog) -> Result<Vec<(&'static str, Vec<Value>)>, CliError> {
     ])
 }
 
+/// The catalog-file table name of a listing kind (`servos` → `servo`).
+fn singular(kind: &str) -> &'static str {
+    match kind {
+        "servos" => "servo",
+        "batteries" => "battery",
+        "boards" => "board",
+        "switches" => "switch",
+        "hardware" => "hardware",
+        _ => "material",
+    }
+}
+
+/// One entry as a `[[kind]]` table of a catalog file, fields in schema
+/// order, so that it can be copied into a `--catalog` file and edited.
+fn entry_toml(cat: &Catalog, kind: &str, name: &str) -> Result<String, CliError> {
+    fn one<T: serde::Serialize>(table: &str, m: &std::collections::BTreeMap<String, T>, name: &str) -> Result<String, CliError> {
+        let entry = m.get(name).ok_or_else(|| CliError::Failed(format!("no {table} '{name}'")))?;
+        let doc = std::collections::BTreeMap::from([(table, [entry])]);
+        toml::to_string(&doc).map_err(|e| CliError::Failed(e.to_string()))
+    }
+    let table = singular(kind);
+    match table {
+        "servo" => one(table, &cat.servos, name),
+        "battery" => one(table, &cat.batteries, name),
+        "board" => one(table, &cat.boards, name),
+        "switch" => one(table, &cat.switches, name),
+        "hardware" => one(table, &cat.hardware, name),
+        _ => one(table, &cat.materials, name),
+    }
+}
+
 fn trust(v: &Value) -> String {
     if v.get("estimate").and_then(Value::as_bool) == Some(true) {
         "estimate".to_string()
     } else {
         let n = v.get("estimated").and_then(Value::as_array).map_or(0, Vec::len);
-        if n == 0 { "sourced".to_string() } else { format!("sourced, {n} fields estimated") }
+        match n {
+            0 => "sourced".to_string(),
+            1 => "sourced, 1 field estimated".to_string(),
+            _ => format!("sourced, {n} fields estimated"),
+        }
     }
 }
 
@@ -92,9 +127,8 @@ pub fn run(args: CatalogArgs) -> Result<(), CliError> {
             if args.json {
                 return print_json(&json!({ "kind": kind, "entry": entry }));
             }
-            println!("{kind} {name}");
-            let text = toml::to_string_pretty(entry).map_err(|e| CliError::Failed(e.to_string()))?;
-            print!("{text}");
+            println!("# {} '{name}' ({}); as a catalog file entry:", singular(kind), trust(entry));
+            print!("{}", entry_toml(&cat, kind, &name)?);
             Ok(())
         }
     }
