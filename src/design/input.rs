@@ -101,3 +101,69 @@ impl DesignInput {
         )
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn design_file_parses_known_keys() {
+        let d = DesignInput::from_toml("servo = \"sg90\"\nmodules = 4\nwall_mm = 3.5\n", "d.toml").unwrap();
+        assert_eq!(d.servo.as_deref(), Some("sg90"));
+        assert_eq!((d.modules, d.wall_mm, d.battery), (Some(4), Some(3.5), None));
+    }
+
+    #[test]
+    fn design_file_with_an_unknown_key_is_rejected_naming_it() {
+        let e = DesignInput::from_toml("servo = \"sg90\"\nwal_mm = 3.5\n", "d.toml").unwrap_err().to_string();
+        assert!(e.starts_with("design file 'd.toml': ") && e.contains("wal_mm"), "{e}");
+        assert!(!e.contains('\n'), "{e}");
+    }
+
+    #[test]
+    fn design_file_with_a_wrong_type_is_rejected() {
+        let e = DesignInput::from_toml("modules = \"six\"\n", "d.toml").unwrap_err().to_string();
+        assert!(e.starts_with("design file 'd.toml': "), "{e}");
+        let e = DesignInput::from_toml("modules = -1\n", "d.toml").unwrap_err().to_string();
+        assert!(e.starts_with("design file 'd.toml': "), "{e}");
+    }
+
+    #[test]
+    fn flags_override_the_design_file_field_by_field() {
+        let file = DesignInput {
+            servo: Some("sg90".into()),
+            battery: Some("lipo-2s-300".into()),
+            modules: Some(4),
+            wall_mm: Some(3.5),
+            max_width_mm: Some(70.0),
+            ..Default::default()
+        };
+        let flags = DesignInput { servo: Some("mg90s".into()), modules: Some(8), cutter_diameter_mm: Some(2.0), ..Default::default() };
+        let d = file.clone().overridden_by(&flags);
+        assert_eq!(d.servo.as_deref(), Some("mg90s"));
+        assert_eq!(d.modules, Some(8));
+        assert_eq!(d.cutter_diameter_mm, Some(2.0));
+        // Fields the flags leave unset keep the file's value.
+        assert_eq!(d.battery.as_deref(), Some("lipo-2s-300"));
+        assert_eq!((d.wall_mm, d.max_width_mm), (Some(3.5), Some(70.0)));
+        assert_eq!(d.material, None);
+        // Overriding by nothing changes nothing; overriding nothing gives the flags.
+        assert_eq!(file.clone().overridden_by(&DesignInput::default()), file);
+        assert_eq!(DesignInput::default().overridden_by(&flags), flags);
+    }
+
+    #[test]
+    fn every_field_is_overridden() {
+        // Serialises both inputs and checks each key: catches a field left
+        // out of `overridden_by`'s list.
+        let full: DesignInput = toml::from_str(
+            "servo = \"a\"\nbattery = \"b\"\nboard = \"c\"\nswitch = \"d\"\nmaterial = \"e\"\ntooling_material = \"f\"\n\
+             modules = 3\ncomponent_clearance_mm = 1.0\nwall_mm = 2.0\ncutter_diameter_mm = 3.0\njoint_gap_mm = 4.0\n\
+             pin_diameter_mm = 5.0\nbore_clearance_mm = 6.0\njoint_range_deg = 7.0\nmax_width_mm = 8.0\n",
+        )
+        .unwrap();
+        let v = serde_json::to_value(&full).unwrap();
+        assert!(v.as_object().unwrap().values().all(|x| !x.is_null()), "the fixture sets every field: {v}");
+        assert_eq!(DesignInput::default().overridden_by(&full), full);
+    }
+}
