@@ -40,7 +40,9 @@ struct CatalogFile {
 /// Parses one catalog file's text and merges it over `into`.
 pub fn parse_catalog(text: &str, path: &str, into: &mut Catalog) -> Result<(), CatalogError> {
     let file: CatalogFile = toml::from_str(text).map_err(|e| {
-        let line = e.span().map(|r| text[..r.start.min(text.len())].matches('\n').count() + 1);
+        let line = e
+            .span()
+            .map(|r| text[..r.start.min(text.len())].matches('\n').count() + 1);
         let msg = e.message().trim().replace('\n', " ");
         CatalogError::Malformed {
             path: path.to_string(),
@@ -56,7 +58,14 @@ pub fn parse_catalog(text: &str, path: &str, into: &mut Catalog) -> Result<(), C
         into.servos.insert(s.name.clone(), s);
     }
     for b in file.battery {
-        validate_common("battery", &b.name, &b.provenance, &b.price_usd, &b.body_mm, b.mass_g)?;
+        validate_common(
+            "battery",
+            &b.name,
+            &b.provenance,
+            &b.price_usd,
+            &b.body_mm,
+            b.mass_g,
+        )?;
         positive("battery", &b.name, "capacity_mah", b.capacity_mah)?;
         positive("battery", &b.name, "nominal_v", b.nominal_v)?;
         positive("battery", &b.name, "c_rating", b.c_rating)?;
@@ -67,16 +76,36 @@ pub fn parse_catalog(text: &str, path: &str, into: &mut Catalog) -> Result<(), C
         into.batteries.insert(b.name.clone(), b);
     }
     for b in file.board {
-        validate_common("board", &b.name, &b.provenance, &b.price_usd, &b.body_mm, b.mass_g)?;
+        validate_common(
+            "board",
+            &b.name,
+            &b.provenance,
+            &b.price_usd,
+            &b.body_mm,
+            b.mass_g,
+        )?;
         positive("board", &b.name, "output_v", b.output_v)?;
         if !(b.input_v[0] > 0.0 && b.input_v[1] >= b.input_v[0]) {
-            return Err(bad("board", &b.name, "input_v", &format!("{:?}", b.input_v), "[low, high] with 0 < low <= high"));
+            return Err(bad(
+                "board",
+                &b.name,
+                "input_v",
+                &format!("{:?}", b.input_v),
+                "[low, high] with 0 < low <= high",
+            ));
         }
         validate_estimated("board", &b.name, &b, &b.provenance)?;
         into.boards.insert(b.name.clone(), b);
     }
     for s in file.switch {
-        validate_common("switch", &s.name, &s.provenance, &s.price_usd, &s.body_mm, s.mass_g)?;
+        validate_common(
+            "switch",
+            &s.name,
+            &s.provenance,
+            &s.price_usd,
+            &s.body_mm,
+            s.mass_g,
+        )?;
         positive("switch", &s.name, "lever_length_mm", s.lever_length_mm)?;
         positive("switch", &s.name, "lever_diameter_mm", s.lever_diameter_mm)?;
         validate_estimated("switch", &s.name, &s, &s.provenance)?;
@@ -86,10 +115,23 @@ pub fn parse_catalog(text: &str, path: &str, into: &mut Catalog) -> Result<(), C
         validate_provenance("hardware", &h.name, &h.provenance)?;
         positive("hardware", &h.name, "diameter_mm", h.diameter_mm)?;
         if !(h.length_mm.is_finite() && h.length_mm >= 0.0) {
-            return Err(bad("hardware", &h.name, "length_mm", &h.length_mm.to_string(), "zero (does not apply) or a positive number"));
+            return Err(bad(
+                "hardware",
+                &h.name,
+                "length_mm",
+                &h.length_mm.to_string(),
+                "zero (does not apply) or a positive number",
+            ));
         }
         let dims = [h.diameter_mm, h.length_mm.max(h.diameter_mm), h.diameter_mm];
-        validate_common("hardware", &h.name, &h.provenance, &h.price_usd, &dims, h.mass_g)?;
+        validate_common(
+            "hardware",
+            &h.name,
+            &h.provenance,
+            &h.price_usd,
+            &dims,
+            h.mass_g,
+        )?;
         validate_estimated("hardware", &h.name, &h, &h.provenance)?;
         into.hardware.insert(h.name.clone(), h);
     }
@@ -97,13 +139,25 @@ pub fn parse_catalog(text: &str, path: &str, into: &mut Catalog) -> Result<(), C
         validate_provenance("material", &m.name, &m.provenance)?;
         positive("material", &m.name, "density_kg_m3", m.density_kg_m3)?;
         if !MATERIAL_KINDS.contains(&m.kind.as_str()) {
-            return Err(bad("material", &m.name, "kind", &m.kind, "casting, tooling or injection"));
+            return Err(bad(
+                "material",
+                &m.name,
+                "kind",
+                &m.kind,
+                "casting, tooling or injection",
+            ));
         }
         if let Some(t) = m.tensile_mpa {
             positive("material", &m.name, "tensile_mpa", t)?;
         }
         if !(m.price_usd_per_kg.is_finite() && m.price_usd_per_kg >= 0.0) {
-            return Err(bad("material", &m.name, "price_usd_per_kg", &m.price_usd_per_kg.to_string(), "a non-negative number"));
+            return Err(bad(
+                "material",
+                &m.name,
+                "price_usd_per_kg",
+                &m.price_usd_per_kg.to_string(),
+                "a non-negative number",
+            ));
         }
         validate_estimated("material", &m.name, &m, &m.provenance)?;
         into.materials.insert(m.name.clone(), m);
@@ -125,8 +179,10 @@ pub fn load_with_user_file(path: Option<&std::path::Path>) -> Result<Catalog, Ca
     let mut cat = load_builtin()?;
     if let Some(p) = path {
         let shown = p.display().to_string();
-        let text = std::fs::read_to_string(p)
-            .map_err(|e| CatalogError::Read { path: shown.clone(), reason: e.to_string() })?;
+        let text = std::fs::read_to_string(p).map_err(|e| CatalogError::Read {
+            path: shown.clone(),
+            reason: e.to_string(),
+        })?;
         parse_catalog(&text, &shown, &mut cat)?;
     }
     Ok(cat)
@@ -151,11 +207,27 @@ fn positive(kind: &'static str, name: &str, field: &str, v: f64) -> Result<(), C
 }
 
 fn validate_provenance(kind: &'static str, name: &str, p: &Provenance) -> Result<(), CatalogError> {
-    if name.is_empty() || !name.chars().all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_') {
-        return Err(bad(kind, name, "name", name, "letters, digits, '-' and '_'"));
+    if name.is_empty()
+        || !name
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_')
+    {
+        return Err(bad(
+            kind,
+            name,
+            "name",
+            name,
+            "letters, digits, '-' and '_'",
+        ));
     }
     if p.source.as_deref().is_none_or(str::is_empty) && !p.estimate {
-        return Err(bad(kind, name, "source", "(missing)", "a source, or estimate = true"));
+        return Err(bad(
+            kind,
+            name,
+            "source",
+            "(missing)",
+            "a source, or estimate = true",
+        ));
     }
     Ok(())
 }
@@ -174,12 +246,23 @@ fn validate_common(
     }
     positive(kind, name, "mass_g", mass_g)?;
     if price.is_empty() {
-        return Err(bad(kind, name, "price_usd", "[]", "at least one {qty, usd} break"));
+        return Err(bad(
+            kind,
+            name,
+            "price_usd",
+            "[]",
+            "at least one {qty, usd} break",
+        ));
     }
-    if price.windows(2).any(|w| w[1].qty <= w[0].qty || w[1].usd > w[0].usd)
+    if price
+        .windows(2)
+        .any(|w| w[1].qty <= w[0].qty || w[1].usd > w[0].usd)
         || price.iter().any(|b| !(b.usd.is_finite() && b.usd >= 0.0))
     {
-        let shown: Vec<String> = price.iter().map(|b| format!("{}@{}", b.usd, b.qty)).collect();
+        let shown: Vec<String> = price
+            .iter()
+            .map(|b| format!("{}@{}", b.usd, b.qty))
+            .collect();
         return Err(bad(
             kind,
             name,
@@ -192,7 +275,14 @@ fn validate_common(
 }
 
 fn validate_servo(s: &Servo) -> Result<(), CatalogError> {
-    validate_common("servo", &s.name, &s.provenance, &s.price_usd, &s.body_mm, s.mass_g)?;
+    validate_common(
+        "servo",
+        &s.name,
+        &s.provenance,
+        &s.price_usd,
+        &s.body_mm,
+        s.mass_g,
+    )?;
     for (field, v) in [
         ("ear_span_mm", s.ear_span_mm),
         ("ear_thickness_mm", s.ear_thickness_mm),
@@ -207,20 +297,54 @@ fn validate_servo(s: &Servo) -> Result<(), CatalogError> {
         positive("servo", &s.name, field, v)?;
     }
     if s.ear_span_mm < s.body_mm[0] {
-        return Err(bad("servo", &s.name, "ear_span_mm", &s.ear_span_mm.to_string(), "at least the body length"));
+        return Err(bad(
+            "servo",
+            &s.name,
+            "ear_span_mm",
+            &s.ear_span_mm.to_string(),
+            "at least the body length",
+        ));
     }
     if s.shaft_top_z_mm <= s.body_mm[2] {
-        return Err(bad("servo", &s.name, "shaft_top_z_mm", &s.shaft_top_z_mm.to_string(), "above the body height"));
+        return Err(bad(
+            "servo",
+            &s.name,
+            "shaft_top_z_mm",
+            &s.shaft_top_z_mm.to_string(),
+            "above the body height",
+        ));
     }
     if s.ear_underside_z_mm + s.ear_thickness_mm > s.body_mm[2] {
-        return Err(bad("servo", &s.name, "ear_underside_z_mm", &s.ear_underside_z_mm.to_string(), "ears within the body height"));
+        return Err(bad(
+            "servo",
+            &s.name,
+            "ear_underside_z_mm",
+            &s.ear_underside_z_mm.to_string(),
+            "ears within the body height",
+        ));
     }
     if s.ratings.is_empty() {
-        return Err(bad("servo", &s.name, "ratings", "[]", "at least one voltage rating"));
+        return Err(bad(
+            "servo",
+            &s.name,
+            "ratings",
+            "[]",
+            "at least one voltage rating",
+        ));
     }
     for r in &s.ratings {
-        positive("servo", &s.name, "ratings.stall_torque_kg_cm", r.stall_torque_kg_cm)?;
-        positive("servo", &s.name, "ratings.speed_s_per_60deg", r.speed_s_per_60deg)?;
+        positive(
+            "servo",
+            &s.name,
+            "ratings.stall_torque_kg_cm",
+            r.stall_torque_kg_cm,
+        )?;
+        positive(
+            "servo",
+            &s.name,
+            "ratings.speed_s_per_60deg",
+            r.speed_s_per_60deg,
+        )?;
         positive("servo", &s.name, "ratings.volts", r.volts)?;
     }
     Ok(())
@@ -241,7 +365,9 @@ pub fn estimable_fields<T: serde::Serialize>(entry: &T) -> Vec<String> {
         out.push(k.clone());
         let tables: Vec<&serde_json::Map<String, serde_json::Value>> = match v {
             serde_json::Value::Object(m) => vec![m],
-            serde_json::Value::Array(a) => a.iter().filter_map(serde_json::Value::as_object).collect(),
+            serde_json::Value::Array(a) => {
+                a.iter().filter_map(serde_json::Value::as_object).collect()
+            }
             _ => Vec::new(),
         };
         for t in tables {
@@ -264,7 +390,13 @@ fn validate_estimated<T: serde::Serialize>(
 ) -> Result<(), CatalogError> {
     let known = estimable_fields(entry);
     if let Some(f) = p.estimated.iter().find(|f| !known.contains(f)) {
-        return Err(bad(kind, name, "estimated", f, &format!("field names of a {kind}: {}", known.join(", "))));
+        return Err(bad(
+            kind,
+            name,
+            "estimated",
+            f,
+            &format!("field names of a {kind}: {}", known.join(", ")),
+        ));
     }
     Ok(())
 }
@@ -282,7 +414,12 @@ mod tests {
             out: &mut Vec<(&'static str, String, Value, Provenance)>,
         ) {
             for (k, v) in m {
-                out.push((kind, k.clone(), serde_json::to_value(v).unwrap(), prov(v).clone()));
+                out.push((
+                    kind,
+                    k.clone(),
+                    serde_json::to_value(v).unwrap(),
+                    prov(v).clone(),
+                ));
             }
         }
         let mut out = Vec::new();
@@ -324,15 +461,29 @@ source = "test"
     #[test]
     fn builtin_catalog_loads_with_the_promised_counts() {
         let cat = load_builtin().unwrap();
-        assert!(cat.servos.len() >= 7 && cat.servos.contains_key("hs55"), "{:?}", cat.servos.keys());
+        assert!(
+            cat.servos.len() >= 7 && cat.servos.contains_key("hs55"),
+            "{:?}",
+            cat.servos.keys()
+        );
         assert!(cat.batteries.len() >= 4 && cat.batteries.contains_key("lipo-2s-145"));
         assert!(!cat.boards.is_empty() && !cat.switches.is_empty());
         let hw_kinds: Vec<&str> = cat.hardware.values().map(|h| h.kind.as_str()).collect();
         for k in ["screw", "nut", "ball_link", "ball_stud", "rod", "tie"] {
-            assert!(hw_kinds.contains(&k), "no hardware of kind {k}: {hw_kinds:?}");
+            assert!(
+                hw_kinds.contains(&k),
+                "no hardware of kind {k}: {hw_kinds:?}"
+            );
         }
-        let castings = cat.materials.values().filter(|m| m.kind == "casting").count();
-        assert!(castings >= 3, "casting urethane plus at least two alternatives");
+        let castings = cat
+            .materials
+            .values()
+            .filter(|m| m.kind == "casting")
+            .count();
+        assert!(
+            castings >= 3,
+            "casting urethane plus at least two alternatives"
+        );
         assert!(cat.materials.values().any(|m| m.kind == "tooling"));
     }
 
@@ -340,7 +491,10 @@ source = "test"
     fn every_builtin_entry_has_a_source_or_is_an_estimate() {
         for (kind, name, _, p) in entries(&load_builtin().unwrap()) {
             let sourced = p.source.as_deref().is_some_and(|s| !s.trim().is_empty());
-            assert!(sourced || p.estimate, "{kind} {name}: no source and not an estimate");
+            assert!(
+                sourced || p.estimate,
+                "{kind} {name}: no source and not an estimate"
+            );
         }
     }
 
@@ -353,8 +507,13 @@ source = "test"
                     Some((h, s)) => (h, Some(s)),
                     None => (f.as_str(), None),
                 };
-                assert!(!matches!(head, "name" | "source" | "estimate" | "estimated"), "{kind} {name}: {f}");
-                let field = obj.get(head).unwrap_or_else(|| panic!("{kind} {name}: estimated '{f}' is not a field"));
+                assert!(
+                    !matches!(head, "name" | "source" | "estimate" | "estimated"),
+                    "{kind} {name}: {f}"
+                );
+                let field = obj
+                    .get(head)
+                    .unwrap_or_else(|| panic!("{kind} {name}: estimated '{f}' is not a field"));
                 if let Some(sub) = sub {
                     let tables: Vec<&Value> = match field {
                         Value::Array(a) => a.iter().collect(),
@@ -381,7 +540,10 @@ source = "test"
             for w in breaks.windows(2) {
                 let (q0, q1) = (w[0]["qty"].as_u64().unwrap(), w[1]["qty"].as_u64().unwrap());
                 let (u0, u1) = (w[0]["usd"].as_f64().unwrap(), w[1]["usd"].as_f64().unwrap());
-                assert!(q1 > q0 && u1 <= u0, "{kind} {name}: {u0}@{q0} then {u1}@{q1}");
+                assert!(
+                    q1 > q0 && u1 <= u0,
+                    "{kind} {name}: {u0}@{q0} then {u1}@{q1}"
+                );
             }
         }
         for m in cat.materials.values() {
@@ -394,24 +556,53 @@ source = "test"
         for s in load_builtin().unwrap().servos.values() {
             let [l, w, h] = s.body_mm;
             assert!(l > w, "{}: length is the long side", s.name);
-            assert!((15.0..=30.0).contains(&l) && (6.0..=15.0).contains(&w) && (12.0..=32.0).contains(&h), "{}", s.name);
+            assert!(
+                (15.0..=30.0).contains(&l)
+                    && (6.0..=15.0).contains(&w)
+                    && (12.0..=32.0).contains(&h),
+                "{}",
+                s.name
+            );
             assert!((3.0..=20.0).contains(&s.mass_g), "{}", s.name);
-            assert!(s.ear_span_mm >= l && s.shaft_top_z_mm > h && s.ear_underside_z_mm + s.ear_thickness_mm <= h, "{}", s.name);
-            assert!(s.shaft_from_near_end_mm < 0.5 * l, "{}: the shaft sits nearer one end", s.name);
-            assert!(s.ratings.windows(2).all(|r| r[1].volts > r[0].volts), "{}: ratings lowest voltage first", s.name);
+            assert!(
+                s.ear_span_mm >= l
+                    && s.shaft_top_z_mm > h
+                    && s.ear_underside_z_mm + s.ear_thickness_mm <= h,
+                "{}",
+                s.name
+            );
+            assert!(
+                s.shaft_from_near_end_mm < 0.5 * l,
+                "{}: the shaft sits nearer one end",
+                s.name
+            );
+            assert!(
+                s.ratings.windows(2).all(|r| r[1].volts > r[0].volts),
+                "{}: ratings lowest voltage first",
+                s.name
+            );
         }
     }
 
     #[test]
     fn battery_nominal_voltage_is_3_7_per_cell() {
         for b in load_builtin().unwrap().batteries.values() {
-            assert!((b.nominal_v - 3.7 * f64::from(b.cells)).abs() < 1e-9, "{}: {} V for {} cells", b.name, b.nominal_v, b.cells);
+            assert!(
+                (b.nominal_v - 3.7 * f64::from(b.cells)).abs() < 1e-9,
+                "{}: {} V for {} cells",
+                b.name,
+                b.nominal_v,
+                b.cells
+            );
         }
     }
 
     #[test]
     fn user_entry_adds_and_overrides() {
-        let over = NEW_SERVO.to_string() + &NEW_SERVO.replace("\"my-servo\"", "\"sg90\"").replace("mass_g = 7.0", "mass_g = 99.0");
+        let over = NEW_SERVO.to_string()
+            + &NEW_SERVO
+                .replace("\"my-servo\"", "\"sg90\"")
+                .replace("mass_g = 7.0", "mass_g = 99.0");
         let cat = with_user(&over).unwrap();
         assert_eq!(cat.servos["my-servo"].mass_g, 7.0);
         assert_eq!(cat.servos["sg90"].mass_g, 99.0);
@@ -421,70 +612,116 @@ source = "test"
 
     #[test]
     fn malformed_toml_names_the_file_and_line() {
-        let e = with_user("[[servo]]\nname = \"x\"\nmass_g = = 3\n").unwrap_err().to_string();
+        let e = with_user("[[servo]]\nname = \"x\"\nmass_g = = 3\n")
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("'user.toml'") && e.contains("line 3"), "{e}");
         assert!(!e.contains('\n'), "one line: {e}");
     }
 
     #[test]
     fn unknown_field_is_named() {
-        let e = with_user(&NEW_SERVO.replace("gears = \"nylon\"", "gears = \"nylon\"\ncolour = \"blue\"")).unwrap_err().to_string();
+        let e = with_user(
+            &NEW_SERVO.replace("gears = \"nylon\"", "gears = \"nylon\"\ncolour = \"blue\""),
+        )
+        .unwrap_err()
+        .to_string();
         assert!(e.contains("user.toml") && e.contains("colour"), "{e}");
         assert!(!e.contains('\n'), "{e}");
     }
 
     #[test]
     fn missing_field_is_named() {
-        let e = with_user(&NEW_SERVO.replace("mass_g = 7.0\n", "")).unwrap_err().to_string();
+        let e = with_user(&NEW_SERVO.replace("mass_g = 7.0\n", ""))
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("user.toml") && e.contains("mass_g"), "{e}");
     }
 
     #[test]
     fn negative_mass_is_rejected_naming_field_value_and_allowed() {
         let e = with_user(&NEW_SERVO.replace("mass_g = 7.0", "mass_g = -7.0")).unwrap_err();
-        assert_eq!(e.to_string(), "catalog: servo 'my-servo': field 'mass_g' = -7: a positive number");
+        assert_eq!(
+            e.to_string(),
+            "catalog: servo 'my-servo': field 'mass_g' = -7: a positive number"
+        );
     }
 
     #[test]
     fn missing_source_is_rejected() {
-        let e = with_user(&NEW_SERVO.replace("source = \"test\"", "")).unwrap_err().to_string();
-        assert!(e.contains("my-servo") && e.contains("source") && e.contains("estimate = true"), "{e}");
+        let e = with_user(&NEW_SERVO.replace("source = \"test\"", ""))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("my-servo") && e.contains("source") && e.contains("estimate = true"),
+            "{e}"
+        );
         assert!(with_user(&NEW_SERVO.replace("source = \"test\"", "estimate = true")).is_ok());
     }
 
     #[test]
     fn rising_price_is_rejected() {
-        let e = with_user(&NEW_SERVO.replace("usd = 4.0", "usd = 6.0")).unwrap_err().to_string();
-        assert!(e.contains("price_usd") && e.contains("does not rise"), "{e}");
+        let e = with_user(&NEW_SERVO.replace("usd = 4.0", "usd = 6.0"))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("price_usd") && e.contains("does not rise"),
+            "{e}"
+        );
     }
 
     #[test]
     fn estimated_name_must_be_a_field() {
-        let e = with_user(&NEW_SERVO.replace("source = \"test\"", "source = \"test\"\nestimated = [\"mass_kg\"]"))
-            .unwrap_err()
-            .to_string();
-        assert!(e.contains("estimated") && e.contains("mass_kg") && e.contains("mass_g"), "{e}");
-        assert!(with_user(&NEW_SERVO.replace("source = \"test\"", "source = \"t\"\nestimated = [\"ratings.volts\"]")).is_ok());
+        let e = with_user(&NEW_SERVO.replace(
+            "source = \"test\"",
+            "source = \"test\"\nestimated = [\"mass_kg\"]",
+        ))
+        .unwrap_err()
+        .to_string();
+        assert!(
+            e.contains("estimated") && e.contains("mass_kg") && e.contains("mass_g"),
+            "{e}"
+        );
+        assert!(with_user(&NEW_SERVO.replace(
+            "source = \"test\"",
+            "source = \"t\"\nestimated = [\"ratings.volts\"]"
+        ))
+        .is_ok());
     }
 
     #[test]
     fn implausible_servo_outline_is_rejected() {
-        let e = with_user(&NEW_SERVO.replace("ear_span_mm = 30.0", "ear_span_mm = 15.0")).unwrap_err().to_string();
-        assert!(e.contains("ear_span_mm") && e.contains("at least the body length"), "{e}");
-        let e = with_user(&NEW_SERVO.replace("shaft_top_z_mm = 26.0", "shaft_top_z_mm = 21.0")).unwrap_err().to_string();
+        let e = with_user(&NEW_SERVO.replace("ear_span_mm = 30.0", "ear_span_mm = 15.0"))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("ear_span_mm") && e.contains("at least the body length"),
+            "{e}"
+        );
+        let e = with_user(&NEW_SERVO.replace("shaft_top_z_mm = 26.0", "shaft_top_z_mm = 21.0"))
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("shaft_top_z_mm"), "{e}");
-        let e = with_user(&NEW_SERVO.replace("ear_underside_z_mm = 14.0", "ear_underside_z_mm = 21.0")).unwrap_err().to_string();
+        let e =
+            with_user(&NEW_SERVO.replace("ear_underside_z_mm = 14.0", "ear_underside_z_mm = 21.0"))
+                .unwrap_err()
+                .to_string();
         assert!(e.contains("ear_underside_z_mm"), "{e}");
     }
 
     #[test]
     fn material_kinds_are_checked() {
-        let m = |kind: &str| format!("[[material]]\nname = \"m\"\nmodel = \"m\"\nkind = \"{kind}\"\ndensity_kg_m3 = 1000.0\nprice_usd_per_kg = 2.0\nestimate = true\n");
+        let m = |kind: &str| {
+            format!("[[material]]\nname = \"m\"\nmodel = \"m\"\nkind = \"{kind}\"\ndensity_kg_m3 = 1000.0\nprice_usd_per_kg = 2.0\nestimate = true\n")
+        };
         for k in MATERIAL_KINDS {
             assert!(with_user(&m(k)).is_ok(), "{k}");
         }
         let e = with_user(&m("sintered")).unwrap_err().to_string();
-        assert!(e.contains("kind") && e.contains("sintered") && e.contains("injection"), "{e}");
+        assert!(
+            e.contains("kind") && e.contains("sintered") && e.contains("injection"),
+            "{e}"
+        );
     }
 
     #[test]

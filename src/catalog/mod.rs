@@ -14,6 +14,8 @@ mod pairing;
 mod types;
 
 pub use error::CatalogError;
-pub use load::{estimable_fields, load_builtin, load_with_user_file, parse_catalog, MATERIAL_KINDS};
+pub use load::{
+    estimable_fields, load_builtin, load_with_user_file, parse_catalog, MATERIAL_KINDS,
+};
 pub use pairing::pairing_warnings;
 pub use types::*;

@@ -8,7 +8,11 @@ use super::{Battery, Servo};
 /// needs a boost converter, or a servo rated for the lower voltage.
 pub fn pairing_warnings(servo: &Servo, battery: &Battery) -> Vec<String> {
     let mut out = Vec::new();
-    let lowest = servo.ratings.iter().map(|r| r.volts).fold(f64::INFINITY, f64::min);
+    let lowest = servo
+        .ratings
+        .iter()
+        .map(|r| r.volts)
+        .fold(f64::INFINITY, f64::min);
     if lowest.is_finite() && battery.nominal_v < lowest - 1e-9 {
         out.push(format!(
             "battery '{}' is {}S ({:.1} V nominal), below servo '{}''s lowest rated voltage ({:.1} V): \
@@ -34,7 +38,11 @@ mod tests {
             let w = pairing_warnings(hs55, b);
             assert_eq!(w.len(), 1, "{name}: {w:?}");
             assert!(w[0].contains("boost converter"), "{}", w[0]);
-            assert!(w[0].contains(name) && w[0].contains("hs55") && w[0].contains("4.8 V"), "{}", w[0]);
+            assert!(
+                w[0].contains(name) && w[0].contains("hs55") && w[0].contains("4.8 V"),
+                "{}",
+                w[0]
+            );
         }
     }
 
@@ -43,7 +51,11 @@ mod tests {
         let cat = load_builtin().unwrap();
         for s in cat.servos.values() {
             for name in ["lipo-2s-145", "lipo-2s-300"] {
-                assert!(pairing_warnings(s, &cat.batteries[name]).is_empty(), "{} + {name}", s.name);
+                assert!(
+                    pairing_warnings(s, &cat.batteries[name]).is_empty(),
+                    "{} + {name}",
+                    s.name
+                );
             }
         }
     }

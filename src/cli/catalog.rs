@@ -33,8 +33,12 @@ pub enum CatalogAction {
 }
 
 fn kinds(cat: &Catalog) -> Result<Vec<(&'static str, Vec<Value>)>, CliError> {
-    fn values<T: serde::Serialize>(m: &std::collections::BTreeMap<String, T>) -> Result<Vec<Value>, CliError> {
-        m.values().map(|v| serde_json::to_value(v).map_err(|e| CliError::Failed(e.to_string()))).collect()
+    fn values<T: serde::Serialize>(
+        m: &std::collections::BTreeMap<String, T>,
+    ) -> Result<Vec<Value>, CliError> {
+        m.values()
+            .map(|v| serde_json::to_value(v).map_err(|e| CliError::Failed(e.to_string())))
+            .collect()
     }
     Ok(vec![
         ("servos", values(&cat.servos)?),
@@ -61,8 +65,14 @@ fn singular(kind: &str) -> &'static str {
 /// One entry as a `[[kind]]` table of a catalog file, fields in schema
 /// order, so that it can be copied into a `--catalog` file and edited.
 fn entry_toml(cat: &Catalog, kind: &str, name: &str) -> Result<String, CliError> {
-    fn one<T: serde::Serialize>(table: &str, m: &std::collections::BTreeMap<String, T>, name: &str) -> Result<String, CliError> {
-        let entry = m.get(name).ok_or_else(|| CliError::Failed(format!("no {table} '{name}'")))?;
+    fn one<T: serde::Serialize>(
+        table: &str,
+        m: &std::collections::BTreeMap<String, T>,
+        name: &str,
+    ) -> Result<String, CliError> {
+        let entry = m
+            .get(name)
+            .ok_or_else(|| CliError::Failed(format!("no {table} '{name}'")))?;
         let doc = std::collections::BTreeMap::from([(table, [entry])]);
         toml::to_string(&doc).map_err(|e| CliError::Failed(e.to_string()))
     }
@@ -81,7 +91,10 @@ fn trust(v: &Value) -> String {
     if v.get("estimate").and_then(Value::as_bool) == Some(true) {
         "estimate".to_string()
     } else {
-        let n = v.get("estimated").and_then(Value::as_array).map_or(0, Vec::len);
+        let n = v
+            .get("estimated")
+            .and_then(Value::as_array)
+            .map_or(0, Vec::len);
         match n {
             0 => "sourced".to_string(),
             1 => "sourced, 1 field estimated".to_string(),
@@ -117,17 +130,30 @@ pub fn run(args: CatalogArgs) -> Result<(), CliError> {
             Ok(())
         }
         CatalogAction::Show { name } => {
-            let found = kinds
-                .iter()
-                .find_map(|(kind, entries)| entries.iter().find(|e| e["name"] == name.as_str()).map(|e| (*kind, e)));
+            let found = kinds.iter().find_map(|(kind, entries)| {
+                entries
+                    .iter()
+                    .find(|e| e["name"] == name.as_str())
+                    .map(|e| (*kind, e))
+            });
             let Some((kind, entry)) = found else {
-                let known: Vec<&str> = kinds.iter().flat_map(|(_, es)| es.iter().filter_map(|e| e["name"].as_str())).collect();
-                return Err(CliError::Input(format!("name: unknown catalog entry '{name}'; known: {}", known.join(", "))));
+                let known: Vec<&str> = kinds
+                    .iter()
+                    .flat_map(|(_, es)| es.iter().filter_map(|e| e["name"].as_str()))
+                    .collect();
+                return Err(CliError::Input(format!(
+                    "name: unknown catalog entry '{name}'; known: {}",
+                    known.join(", ")
+                )));
             };
             if args.json {
                 return print_json(&json!({ "kind": kind, "entry": entry }));
             }
-            println!("# {} '{name}' ({}); as a catalog file entry:", singular(kind), trust(entry));
+            println!(
+                "# {} '{name}' ({}); as a catalog file entry:",
+                singular(kind),
+                trust(entry)
+            );
             print!("{}", entry_toml(&cat, kind, &name)?);
             Ok(())
         }

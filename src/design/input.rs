@@ -95,9 +95,21 @@ impl DesignInput {
             ($($f:ident),*) => { DesignInput { $($f: over.$f.clone().or(self.$f)),* } };
         }
         pick!(
-            servo, battery, board, switch, material, tooling_material, modules,
-            component_clearance_mm, wall_mm, cutter_diameter_mm, joint_gap_mm,
-            pin_diameter_mm, bore_clearance_mm, joint_range_deg, max_width_mm
+            servo,
+            battery,
+            board,
+            switch,
+            material,
+            tooling_material,
+            modules,
+            component_clearance_mm,
+            wall_mm,
+            cutter_diameter_mm,
+            joint_gap_mm,
+            pin_diameter_mm,
+            bore_clearance_mm,
+            joint_range_deg,
+            max_width_mm
         )
     }
 }
@@ -108,23 +120,36 @@ mod tests {
 
     #[test]
     fn design_file_parses_known_keys() {
-        let d = DesignInput::from_toml("servo = \"sg90\"\nmodules = 4\nwall_mm = 3.5\n", "d.toml").unwrap();
+        let d = DesignInput::from_toml("servo = \"sg90\"\nmodules = 4\nwall_mm = 3.5\n", "d.toml")
+            .unwrap();
         assert_eq!(d.servo.as_deref(), Some("sg90"));
-        assert_eq!((d.modules, d.wall_mm, d.battery), (Some(4), Some(3.5), None));
+        assert_eq!(
+            (d.modules, d.wall_mm, d.battery),
+            (Some(4), Some(3.5), None)
+        );
     }
 
     #[test]
     fn design_file_with_an_unknown_key_is_rejected_naming_it() {
-        let e = DesignInput::from_toml("servo = \"sg90\"\nwal_mm = 3.5\n", "d.toml").unwrap_err().to_string();
-        assert!(e.starts_with("design file 'd.toml': ") && e.contains("wal_mm"), "{e}");
+        let e = DesignInput::from_toml("servo = \"sg90\"\nwal_mm = 3.5\n", "d.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.starts_with("design file 'd.toml': ") && e.contains("wal_mm"),
+            "{e}"
+        );
         assert!(!e.contains('\n'), "{e}");
     }
 
     #[test]
     fn design_file_with_a_wrong_type_is_rejected() {
-        let e = DesignInput::from_toml("modules = \"six\"\n", "d.toml").unwrap_err().to_string();
+        let e = DesignInput::from_toml("modules = \"six\"\n", "d.toml")
+            .unwrap_err()
+            .to_string();
         assert!(e.starts_with("design file 'd.toml': "), "{e}");
-        let e = DesignInput::from_toml("modules = -1\n", "d.toml").unwrap_err().to_string();
+        let e = DesignInput::from_toml("modules = -1\n", "d.toml")
+            .unwrap_err()
+            .to_string();
         assert!(e.starts_with("design file 'd.toml': "), "{e}");
     }
 
@@ -138,7 +163,12 @@ mod tests {
             max_width_mm: Some(70.0),
             ..Default::default()
         };
-        let flags = DesignInput { servo: Some("mg90s".into()), modules: Some(8), cutter_diameter_mm: Some(2.0), ..Default::default() };
+        let flags = DesignInput {
+            servo: Some("mg90s".into()),
+            modules: Some(8),
+            cutter_diameter_mm: Some(2.0),
+            ..Default::default()
+        };
         let d = file.clone().overridden_by(&flags);
         assert_eq!(d.servo.as_deref(), Some("mg90s"));
         assert_eq!(d.modules, Some(8));
@@ -163,7 +193,10 @@ mod tests {
         )
         .unwrap();
         let v = serde_json::to_value(&full).unwrap();
-        assert!(v.as_object().unwrap().values().all(|x| !x.is_null()), "the fixture sets every field: {v}");
+        assert!(
+            v.as_object().unwrap().values().all(|x| !x.is_null()),
+            "the fixture sets every field: {v}"
+        );
         assert_eq!(DesignInput::default().overridden_by(&full), full);
     }
 }

@@ -61,7 +61,11 @@ fn in_range(field: &str, v: f64, lo: f64, hi: f64, unit: &str) -> Result<f64, De
     if v.is_finite() && v > lo && v <= hi {
         Ok(v)
     } else {
-        Err(DesignError::bad(field, v, format!("allowed: more than {lo} and at most {hi} {unit}")))
+        Err(DesignError::bad(
+            field,
+            v,
+            format!("allowed: more than {lo} and at most {hi} {unit}"),
+        ))
     }
 }
 
@@ -70,13 +74,42 @@ fn in_range(field: &str, v: f64, lo: f64, hi: f64, unit: &str) -> Result<f64, De
 pub fn resolve(input: &DesignInput, catalog: &Catalog) -> Result<ResolvedDesign, DesignError> {
     let r = &REFERENCE;
     let name = |v: &Option<String>, d: &str| v.clone().unwrap_or_else(|| d.to_string());
-    let servo = lookup(&catalog.servos, "servo", "servo", &name(&input.servo, r.servo))?;
-    let battery = lookup(&catalog.batteries, "battery", "battery", &name(&input.battery, r.battery))?;
-    let board = lookup(&catalog.boards, "board", "board", &name(&input.board, r.board))?;
-    let switch = lookup(&catalog.switches, "switch", "switch", &name(&input.switch, r.switch))?;
-    let material = lookup(&catalog.materials, "material", "material", &name(&input.material, r.material))?;
+    let servo = lookup(
+        &catalog.servos,
+        "servo",
+        "servo",
+        &name(&input.servo, r.servo),
+    )?;
+    let battery = lookup(
+        &catalog.batteries,
+        "battery",
+        "battery",
+        &name(&input.battery, r.battery),
+    )?;
+    let board = lookup(
+        &catalog.boards,
+        "board",
+        "board",
+        &name(&input.board, r.board),
+    )?;
+    let switch = lookup(
+        &catalog.switches,
+        "switch",
+        "switch",
+        &name(&input.switch, r.switch),
+    )?;
+    let material = lookup(
+        &catalog.materials,
+        "material",
+        "material",
+        &name(&input.material, r.material),
+    )?;
     if material.kind != "casting" {
-        return Err(DesignError::bad("material", &material.name, "a casting material (kind = \"casting\")"));
+        return Err(DesignError::bad(
+            "material",
+            &material.name,
+            "a casting material (kind = \"casting\")",
+        ));
     }
     let tooling_material = lookup(
         &catalog.materials,
@@ -95,8 +128,20 @@ pub fn resolve(input: &DesignInput, catalog: &Catalog) -> Result<ResolvedDesign,
     if !(1..=64).contains(&modules) {
         return Err(DesignError::bad("modules", modules, "allowed: 1 to 64"));
     }
-    let cutter = in_range("cutter_diameter_mm", input.cutter_diameter_mm.unwrap_or(r.cutter_diameter_mm), 0.0, 25.4, "mm")?;
-    let wall = in_range("wall_mm", input.wall_mm.unwrap_or(r.wall_mm), 0.0, 20.0, "mm")?;
+    let cutter = in_range(
+        "cutter_diameter_mm",
+        input.cutter_diameter_mm.unwrap_or(r.cutter_diameter_mm),
+        0.0,
+        25.4,
+        "mm",
+    )?;
+    let wall = in_range(
+        "wall_mm",
+        input.wall_mm.unwrap_or(r.wall_mm),
+        0.0,
+        20.0,
+        "mm",
+    )?;
     if wall < cutter {
         return Err(DesignError::bad(
             "wall_mm",
@@ -107,13 +152,27 @@ pub fn resolve(input: &DesignInput, catalog: &Catalog) -> Result<ResolvedDesign,
     let design = ResolvedDesign {
         component_clearance_mm: in_range(
             "component_clearance_mm",
-            input.component_clearance_mm.unwrap_or(r.component_clearance_mm),
+            input
+                .component_clearance_mm
+                .unwrap_or(r.component_clearance_mm),
             0.0,
             5.0,
             "mm",
         )?,
-        joint_gap_mm: in_range("joint_gap_mm", input.joint_gap_mm.unwrap_or(r.joint_gap_mm), 0.0, 10.0, "mm")?,
-        pin_diameter_mm: in_range("pin_diameter_mm", input.pin_diameter_mm.unwrap_or(r.pin_diameter_mm), 1.0, 12.0, "mm")?,
+        joint_gap_mm: in_range(
+            "joint_gap_mm",
+            input.joint_gap_mm.unwrap_or(r.joint_gap_mm),
+            0.0,
+            10.0,
+            "mm",
+        )?,
+        pin_diameter_mm: in_range(
+            "pin_diameter_mm",
+            input.pin_diameter_mm.unwrap_or(r.pin_diameter_mm),
+            1.0,
+            12.0,
+            "mm",
+        )?,
         bore_clearance_mm: in_range(
             "bore_clearance_mm",
             input.bore_clearance_mm.unwrap_or(r.bore_clearance_mm),
@@ -121,8 +180,20 @@ pub fn resolve(input: &DesignInput, catalog: &Catalog) -> Result<ResolvedDesign,
             1.0,
             "mm",
         )?,
-        joint_range_deg: in_range("joint_range_deg", input.joint_range_deg.unwrap_or(r.joint_range_deg), 0.0, 90.0, "degrees")?,
-        max_width_mm: in_range("max_width_mm", input.max_width_mm.unwrap_or(r.max_width_mm), 10.0, 500.0, "mm")?,
+        joint_range_deg: in_range(
+            "joint_range_deg",
+            input.joint_range_deg.unwrap_or(r.joint_range_deg),
+            0.0,
+            90.0,
+            "degrees",
+        )?,
+        max_width_mm: in_range(
+            "max_width_mm",
+            input.max_width_mm.unwrap_or(r.max_width_mm),
+            10.0,
+            500.0,
+            "mm",
+        )?,
         servo,
         battery,
         board,
@@ -159,43 +230,112 @@ mod tests {
         let d = resolve(&DesignInput::default(), &cat()).unwrap();
         let r = &REFERENCE;
         assert_eq!(
-            (d.servo.name.as_str(), d.battery.name.as_str(), d.board.name.as_str(), d.switch.name.as_str()),
+            (
+                d.servo.name.as_str(),
+                d.battery.name.as_str(),
+                d.board.name.as_str(),
+                d.switch.name.as_str()
+            ),
             (r.servo, r.battery, r.board, r.switch)
         );
-        assert_eq!((d.material.name.as_str(), d.tooling_material.name.as_str()), (r.material, r.tooling_material));
+        assert_eq!(
+            (d.material.name.as_str(), d.tooling_material.name.as_str()),
+            (r.material, r.tooling_material)
+        );
         assert_eq!(d.modules, r.modules);
         assert_eq!(d.component_clearance_mm, r.component_clearance_mm);
-        assert_eq!((d.wall_mm, d.cutter_diameter_mm), (r.wall_mm, r.cutter_diameter_mm));
-        assert_eq!((d.joint_gap_mm, d.pin_diameter_mm, d.bore_clearance_mm), (r.joint_gap_mm, r.pin_diameter_mm, r.bore_clearance_mm));
-        assert_eq!((d.joint_range_deg, d.max_width_mm), (r.joint_range_deg, r.max_width_mm));
+        assert_eq!(
+            (d.wall_mm, d.cutter_diameter_mm),
+            (r.wall_mm, r.cutter_diameter_mm)
+        );
+        assert_eq!(
+            (d.joint_gap_mm, d.pin_diameter_mm, d.bore_clearance_mm),
+            (r.joint_gap_mm, r.pin_diameter_mm, r.bore_clearance_mm)
+        );
+        assert_eq!(
+            (d.joint_range_deg, d.max_width_mm),
+            (r.joint_range_deg, r.max_width_mm)
+        );
     }
 
     #[test]
     fn unknown_names_are_rejected_naming_field_value_and_known_names() {
-        let m = err(DesignInput { servo: Some("hs99".into()), ..Default::default() });
-        assert!(m.starts_with("servo: unknown servo 'hs99'; known: ") && m.contains("hs55") && m.contains("sg90"), "{m}");
-        let m = err(DesignInput { battery: Some("aaa".into()), ..Default::default() });
-        assert!(m.starts_with("battery: unknown battery 'aaa'; known: ") && m.contains("lipo-2s-145"), "{m}");
-        let m = err(DesignInput { material: Some("unobtainium".into()), ..Default::default() });
-        assert!(m.starts_with("material: unknown material 'unobtainium'; known: ") && m.contains("ie-72dc"), "{m}");
-        let m = err(DesignInput { board: Some("arduino".into()), ..Default::default() });
+        let m = err(DesignInput {
+            servo: Some("hs99".into()),
+            ..Default::default()
+        });
+        assert!(
+            m.starts_with("servo: unknown servo 'hs99'; known: ")
+                && m.contains("hs55")
+                && m.contains("sg90"),
+            "{m}"
+        );
+        let m = err(DesignInput {
+            battery: Some("aaa".into()),
+            ..Default::default()
+        });
+        assert!(
+            m.starts_with("battery: unknown battery 'aaa'; known: ") && m.contains("lipo-2s-145"),
+            "{m}"
+        );
+        let m = err(DesignInput {
+            material: Some("unobtainium".into()),
+            ..Default::default()
+        });
+        assert!(
+            m.starts_with("material: unknown material 'unobtainium'; known: ")
+                && m.contains("ie-72dc"),
+            "{m}"
+        );
+        let m = err(DesignInput {
+            board: Some("arduino".into()),
+            ..Default::default()
+        });
         assert!(m.starts_with("board: unknown board 'arduino'"), "{m}");
-        let m = err(DesignInput { switch: Some("reed".into()), ..Default::default() });
+        let m = err(DesignInput {
+            switch: Some("reed".into()),
+            ..Default::default()
+        });
         assert!(m.starts_with("switch: unknown switch 'reed'"), "{m}");
-        let m = err(DesignInput { tooling_material: Some("mdf".into()), ..Default::default() });
-        assert!(m.starts_with("tooling_material: unknown material 'mdf'"), "{m}");
+        let m = err(DesignInput {
+            tooling_material: Some("mdf".into()),
+            ..Default::default()
+        });
+        assert!(
+            m.starts_with("tooling_material: unknown material 'mdf'"),
+            "{m}"
+        );
     }
 
     #[test]
     fn materials_of_the_wrong_kind_are_rejected() {
-        let m = err(DesignInput { material: Some("abs".into()), ..Default::default() });
+        let m = err(DesignInput {
+            material: Some("abs".into()),
+            ..Default::default()
+        });
         assert_eq!(m, "material = abs: a casting material (kind = \"casting\")");
-        let m = err(DesignInput { material: Some("tooling-board-md".into()), ..Default::default() });
+        let m = err(DesignInput {
+            material: Some("tooling-board-md".into()),
+            ..Default::default()
+        });
         assert!(m.starts_with("material = tooling-board-md: "), "{m}");
-        let m = err(DesignInput { tooling_material: Some("ie-72dc".into()), ..Default::default() });
-        assert!(m.starts_with("tooling_material = ie-72dc: ") && m.contains("tooling"), "{m}");
+        let m = err(DesignInput {
+            tooling_material: Some("ie-72dc".into()),
+            ..Default::default()
+        });
+        assert!(
+            m.starts_with("tooling_material = ie-72dc: ") && m.contains("tooling"),
+            "{m}"
+        );
         for alt in ["smooth-cast-310", "smooth-cast-325"] {
-            let d = resolve(&DesignInput { material: Some(alt.into()), ..Default::default() }, &cat()).unwrap();
+            let d = resolve(
+                &DesignInput {
+                    material: Some(alt.into()),
+                    ..Default::default()
+                },
+                &cat(),
+            )
+            .unwrap();
             assert_eq!(d.material.name, alt);
         }
     }
@@ -203,46 +343,137 @@ mod tests {
     #[test]
     fn zero_or_negative_clearance_is_rejected() {
         for v in [0.0, -0.5] {
-            let m = err(DesignInput { component_clearance_mm: Some(v), ..Default::default() });
-            assert_eq!(m, format!("component_clearance_mm = {v}: allowed: more than 0 and at most 5 mm"));
+            let m = err(DesignInput {
+                component_clearance_mm: Some(v),
+                ..Default::default()
+            });
+            assert_eq!(
+                m,
+                format!("component_clearance_mm = {v}: allowed: more than 0 and at most 5 mm")
+            );
         }
-        let m = err(DesignInput { component_clearance_mm: Some(f64::NAN), ..Default::default() });
+        let m = err(DesignInput {
+            component_clearance_mm: Some(f64::NAN),
+            ..Default::default()
+        });
         assert!(m.starts_with("component_clearance_mm = NaN: "), "{m}");
     }
 
     #[test]
     fn zero_or_negative_dimensions_are_rejected_naming_the_field() {
         let cases: [(&str, DesignInput); 6] = [
-            ("wall_mm", DesignInput { wall_mm: Some(-3.2), ..Default::default() }),
-            ("cutter_diameter_mm", DesignInput { cutter_diameter_mm: Some(0.0), ..Default::default() }),
-            ("joint_gap_mm", DesignInput { joint_gap_mm: Some(0.0), ..Default::default() }),
-            ("pin_diameter_mm", DesignInput { pin_diameter_mm: Some(-1.0), ..Default::default() }),
-            ("bore_clearance_mm", DesignInput { bore_clearance_mm: Some(0.0), ..Default::default() }),
-            ("joint_range_deg", DesignInput { joint_range_deg: Some(-10.0), ..Default::default() }),
+            (
+                "wall_mm",
+                DesignInput {
+                    wall_mm: Some(-3.2),
+                    ..Default::default()
+                },
+            ),
+            (
+                "cutter_diameter_mm",
+                DesignInput {
+                    cutter_diameter_mm: Some(0.0),
+                    ..Default::default()
+                },
+            ),
+            (
+                "joint_gap_mm",
+                DesignInput {
+                    joint_gap_mm: Some(0.0),
+                    ..Default::default()
+                },
+            ),
+            (
+                "pin_diameter_mm",
+                DesignInput {
+                    pin_diameter_mm: Some(-1.0),
+                    ..Default::default()
+                },
+            ),
+            (
+                "bore_clearance_mm",
+                DesignInput {
+                    bore_clearance_mm: Some(0.0),
+                    ..Default::default()
+                },
+            ),
+            (
+                "joint_range_deg",
+                DesignInput {
+                    joint_range_deg: Some(-10.0),
+                    ..Default::default()
+                },
+            ),
         ];
         for (field, input) in cases {
             let m = err(input);
-            assert!(m.starts_with(&format!("{field} = ")) && m.contains("allowed: more than"), "{field}: {m}");
+            assert!(
+                m.starts_with(&format!("{field} = ")) && m.contains("allowed: more than"),
+                "{field}: {m}"
+            );
         }
     }
 
     #[test]
     fn wall_thinner_than_the_cutter_is_rejected() {
-        let m = err(DesignInput { wall_mm: Some(2.0), ..Default::default() });
-        assert!(m.starts_with("wall_mm = 2: must be at least the cutter diameter (3.175 mm)"), "{m}");
-        let m = err(DesignInput { wall_mm: Some(3.5), cutter_diameter_mm: Some(4.0), ..Default::default() });
-        assert!(m.starts_with("wall_mm = 3.5: must be at least the cutter diameter (4 mm)"), "{m}");
+        let m = err(DesignInput {
+            wall_mm: Some(2.0),
+            ..Default::default()
+        });
+        assert!(
+            m.starts_with("wall_mm = 2: must be at least the cutter diameter (3.175 mm)"),
+            "{m}"
+        );
+        let m = err(DesignInput {
+            wall_mm: Some(3.5),
+            cutter_diameter_mm: Some(4.0),
+            ..Default::default()
+        });
+        assert!(
+            m.starts_with("wall_mm = 3.5: must be at least the cutter diameter (4 mm)"),
+            "{m}"
+        );
         // A wall equal to the cutter is allowed.
-        let d = resolve(&DesignInput { wall_mm: Some(3.175), ..Default::default() }, &cat()).unwrap();
+        let d = resolve(
+            &DesignInput {
+                wall_mm: Some(3.175),
+                ..Default::default()
+            },
+            &cat(),
+        )
+        .unwrap();
         assert_eq!(d.wall_mm, d.cutter_diameter_mm);
     }
 
     #[test]
     fn module_count_must_be_1_to_64() {
-        assert_eq!(err(DesignInput { modules: Some(0), ..Default::default() }), "modules = 0: allowed: 1 to 64");
-        assert_eq!(err(DesignInput { modules: Some(65), ..Default::default() }), "modules = 65: allowed: 1 to 64");
+        assert_eq!(
+            err(DesignInput {
+                modules: Some(0),
+                ..Default::default()
+            }),
+            "modules = 0: allowed: 1 to 64"
+        );
+        assert_eq!(
+            err(DesignInput {
+                modules: Some(65),
+                ..Default::default()
+            }),
+            "modules = 65: allowed: 1 to 64"
+        );
         for n in [1, 64] {
-            assert_eq!(resolve(&DesignInput { modules: Some(n), ..Default::default() }, &cat()).unwrap().modules, n);
+            assert_eq!(
+                resolve(
+                    &DesignInput {
+                        modules: Some(n),
+                        ..Default::default()
+                    },
+                    &cat()
+                )
+                .unwrap()
+                .modules,
+                n
+            );
         }
     }
 
@@ -256,24 +487,47 @@ mod tests {
         big.ear_span_mm = 54.0;
         big.ear_underside_z_mm = 40.0;
         cat.servos.insert(big.name.clone(), big);
-        let e = resolve(&DesignInput { servo: Some("giant".into()), ..Default::default() }, &cat).unwrap_err();
+        let e = resolve(
+            &DesignInput {
+                servo: Some("giant".into()),
+                ..Default::default()
+            },
+            &cat,
+        )
+        .unwrap_err();
         let m = e.to_string();
-        assert!(m.starts_with("servo = giant: too big for any layout") && m.contains("max_width_mm = 60 mm"), "{m}");
+        assert!(
+            m.starts_with("servo = giant: too big for any layout")
+                && m.contains("max_width_mm = 60 mm"),
+            "{m}"
+        );
         // The same servo fits when the width limit allows it.
-        let d = resolve(&DesignInput { servo: Some("giant".into()), max_width_mm: Some(200.0), ..Default::default() }, &cat).unwrap();
+        let d = resolve(
+            &DesignInput {
+                servo: Some("giant".into()),
+                max_width_mm: Some(200.0),
+                ..Default::default()
+            },
+            &cat,
+        )
+        .unwrap();
         assert_eq!(d.servo.name, "giant");
     }
 
     /// Builds the module for `design` and checks every part and component
     /// envelope is a closed, consistently oriented solid.
     fn assert_watertight(label: &str, design: &ResolvedDesign) {
-        let m = crate::parts::build_module(design).unwrap_or_else(|e| panic!("{label}: build_module failed: {e}"));
+        let m = crate::parts::build_module(design)
+            .unwrap_or_else(|e| panic!("{label}: build_module failed: {e}"));
         let parts: Vec<_> = m.parts().into_iter().collect();
         assert_eq!(parts.len(), 3, "{label}");
         for p in parts {
             check_solid(p.kind.file_stem(), &p.mesh).unwrap_or_else(|e| panic!("{label}: {e}"));
         }
-        assert!(m.components.len() >= 5, "{label}: two servos, battery, board, switch");
+        assert!(
+            m.components.len() >= 5,
+            "{label}: two servos, battery, board, switch"
+        );
         for c in &m.components {
             check_solid(&c.name, &c.envelope).unwrap_or_else(|e| panic!("{label}: {e}"));
         }
@@ -283,11 +537,18 @@ mod tests {
     fn every_catalog_servo_builds_watertight_parts() {
         let cat = cat();
         for name in cat.servos.keys() {
-            let input = DesignInput { servo: Some(name.clone()), ..Default::default() };
+            let input = DesignInput {
+                servo: Some(name.clone()),
+                ..Default::default()
+            };
             match resolve(&input, &cat) {
                 Ok(d) => {
                     let l = crate::parts::layout::layout(&d);
-                    eprintln!("servo {name}: {:.1} mm over the rods, link {:.1} mm", l.width_over_rods(), l.link_length());
+                    eprintln!(
+                        "servo {name}: {:.1} mm over the rods, link {:.1} mm",
+                        l.width_over_rods(),
+                        l.link_length()
+                    );
                     assert_watertight(&format!("servo {name}"), &d);
                 }
                 Err(e) => {
@@ -296,8 +557,15 @@ mod tests {
                     wide.max_width_mm = Some(500.0);
                     let d = resolve(&wide, &cat).unwrap_or_else(|e2| panic!("servo {name}: {e2}"));
                     let w = crate::parts::layout::layout(&d).width_over_rods();
-                    assert!(w > REFERENCE.max_width_mm, "servo {name} rejected although {w} mm fits: {e}");
-                    assert!(e.to_string().starts_with(&format!("servo = {name}: too big for any layout")), "{e}");
+                    assert!(
+                        w > REFERENCE.max_width_mm,
+                        "servo {name} rejected although {w} mm fits: {e}"
+                    );
+                    assert!(
+                        e.to_string()
+                            .starts_with(&format!("servo = {name}: too big for any layout")),
+                        "{e}"
+                    );
                     assert_watertight(&format!("servo {name} (wide limit)"), &d);
                 }
             }
@@ -308,10 +576,21 @@ mod tests {
     fn every_catalog_battery_builds_watertight_parts() {
         let cat = cat();
         for name in cat.batteries.keys() {
-            let d = resolve(&DesignInput { battery: Some(name.clone()), ..Default::default() }, &cat)
-                .unwrap_or_else(|e| panic!("battery {name}: {e}"));
+            let d = resolve(
+                &DesignInput {
+                    battery: Some(name.clone()),
+                    ..Default::default()
+                },
+                &cat,
+            )
+            .unwrap_or_else(|e| panic!("battery {name}: {e}"));
             let l = crate::parts::layout::layout(&d);
-            eprintln!("battery {name}: {:.1} mm over the rods, z {:.1}..{:.1} mm", l.width_over_rods(), l.z[0], l.z[1]);
+            eprintln!(
+                "battery {name}: {:.1} mm over the rods, z {:.1}..{:.1} mm",
+                l.width_over_rods(),
+                l.z[0],
+                l.z[1]
+            );
             assert_watertight(&format!("battery {name}"), &d);
         }
     }
@@ -321,8 +600,13 @@ mod tests {
         let cat = cat();
         for servo in cat.servos.keys() {
             for battery in cat.batteries.keys() {
-                let input = DesignInput { servo: Some(servo.clone()), battery: Some(battery.clone()), ..Default::default() };
-                let d = resolve(&input, &cat).unwrap_or_else(|e| panic!("{servo} + {battery}: {e}"));
+                let input = DesignInput {
+                    servo: Some(servo.clone()),
+                    battery: Some(battery.clone()),
+                    ..Default::default()
+                };
+                let d =
+                    resolve(&input, &cat).unwrap_or_else(|e| panic!("{servo} + {battery}: {e}"));
                 assert_watertight(&format!("{servo} + {battery}"), &d);
             }
         }
