@@ -240,8 +240,8 @@ impl Servo {
     pub fn rating_at(&self, volts: f64) -> &ServoRating {
         self.ratings
             .iter()
-            .filter(|r| r.volts <= volts + 1e-9)
-            .last()
+            .rev()
+            .find(|r| r.volts <= volts + 1e-9)
             .unwrap_or(&self.ratings[0])
     }
 }
@@ -255,4 +255,44 @@ pub fn unit_price(breaks: &[PriceBreak], qty: u32) -> f64 {
         .max_by_key(|b| b.qty)
         .or(breaks.first())
         .map_or(0.0, |b| b.usd)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn breaks() -> Vec<PriceBreak> {
+        vec![
+            PriceBreak { qty: 1, usd: 10.0 },
+            PriceBreak { qty: 10, usd: 8.0 },
+            PriceBreak { qty: 100, usd: 5.0 },
+        ]
+    }
+
+    #[test]
+    fn unit_price_takes_the_largest_break_not_above_the_quantity() {
+        let b = breaks();
+        assert_eq!(unit_price(&b, 1), 10.0);
+        assert_eq!(unit_price(&b, 9), 10.0);
+        assert_eq!(unit_price(&b, 10), 8.0);
+        assert_eq!(unit_price(&b, 99), 8.0);
+        assert_eq!(unit_price(&b, 1000), 5.0);
+        assert_eq!(unit_price(&b[1..], 2), 8.0, "below every break: the first");
+        assert_eq!(unit_price(&[], 5), 0.0);
+    }
+
+    #[test]
+    fn rating_at_takes_the_highest_rating_not_above_the_voltage() {
+        let cat = crate::catalog::load_builtin().unwrap();
+        let hs55 = &cat.servos["hs55"];
+        assert_eq!(hs55.rating_at(4.8).volts, 4.8);
+        assert_eq!(hs55.rating_at(5.5).volts, 4.8);
+        assert_eq!(hs55.rating_at(6.0).volts, 6.0);
+        assert_eq!(hs55.rating_at(7.4).volts, 6.0);
+        assert_eq!(
+            hs55.rating_at(3.7).volts,
+            4.8,
+            "below every rating: the lowest"
+        );
+    }
 }
