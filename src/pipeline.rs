@@ -47,6 +47,8 @@ pub struct BuildSummary {
     /// Frontal cross-section of the module's bounding envelope (width over
     /// the rods × height), m².
     pub frontal_section_bbox_m2: f64,
+    /// Warnings about the chosen components (e.g. a 1S pack with a 4.8 V servo).
+    pub warnings: Vec<String>,
 }
 
 impl BuildOutput {
@@ -92,6 +94,7 @@ impl BuildOutput {
             width_over_rods_m: l.width_over_rods_mm * 1e-3,
             height_m: height_mm * 1e-3,
             frontal_section_bbox_m2: l.width_over_rods_mm * height_mm * 1e-6,
+            warnings: crate::catalog::pairing_warnings(&self.design.servo, &self.design.battery),
         }
     }
 }

@@ -147,7 +147,10 @@ fn flags_override_the_design_file() {
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(o.status.success(), "the flags fixed every bad value: {err}");
     let urdf = std::fs::read_to_string(dir.join("out/reports/robot.urdf")).unwrap();
-    assert!(urdf.contains("modgen_snake_6"), "the --modules flag won over the file");
+    assert!(
+        urdf.contains("modgen_snake_6"),
+        "the --modules flag won over the file"
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }
 

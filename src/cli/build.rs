@@ -49,10 +49,11 @@ pub fn run(args: BuildArgs) -> Result<(), CliError> {
     }
     let m = &output.mass;
     println!(
-        "  module mass {:.1} g ({:.1} g molded, {:.1} g components; {:.1}x the 15 g thin-rod guess)",
+        "  module mass {:.1} g ({:.1} g molded, {:.1} g components, {:.1} g hardware; {:.1}x the 15 g thin-rod guess)",
         m.module.mass_kg * 1e3,
         m.module.parts_mass_kg * 1e3,
         m.module.components_mass_kg * 1e3,
+        m.module.hardware_mass_kg * 1e3,
         m.module.ratio_to_thin_rod_guess
     );
     println!(

@@ -15,4 +15,4 @@ mod resolve;
 
 pub use error::DesignError;
 pub use input::{DesignInput, REFERENCE};
-pub use resolve::{resolve, ResolvedDesign};
+pub use resolve::{resolve, HardwareUse, ResolvedDesign, MODULE_HARDWARE};

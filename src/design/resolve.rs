@@ -9,6 +9,8 @@ use std::collections::BTreeMap;
 /// set and checked. Lengths in mm, angles in degrees.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct ResolvedDesign {
+    /// Purchased hardware per module, with quantities (shared/spec/module.md).
+    pub hardware: Vec<HardwareUse>,
     /// Joint servo (both axes).
     pub servo: Servo,
     /// Battery.
@@ -39,6 +41,30 @@ pub struct ResolvedDesign {
     pub joint_range_deg: f64,
     /// Largest module width a layout may have, mm.
     pub max_width_mm: f64,
+}
+
+/// One module's purchased hardware: role, catalog name, quantity. The
+/// reference bill (shared/spec/module.md): 2 threaded rods, 4 ball-link
+/// sockets, 4 ball studs, 6 0-80 screws (servo ears and board), 6 0-80 nuts,
+/// and the tie wraps that hold the battery and tie modules together.
+pub const MODULE_HARDWARE: &[(&str, &str, u32)] = &[
+    ("push_rod", "rod-m1-6", 2),
+    ("ball_link_socket", "ball-link-socket", 4),
+    ("ball_stud", "ball-stud-m2", 4),
+    ("mounting_screw", "screw-0-80", 6),
+    ("mounting_nut", "nut-0-80", 6),
+    ("tie", "tie-100", 2),
+];
+
+/// A hardware item used in a module.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct HardwareUse {
+    /// What it does in the module.
+    pub role: String,
+    /// The catalog entry.
+    pub item: crate::catalog::Hardware,
+    /// Pieces per module.
+    pub qty: u32,
 }
 
 fn lookup<T: Clone>(
@@ -149,7 +175,18 @@ pub fn resolve(input: &DesignInput, catalog: &Catalog) -> Result<ResolvedDesign,
             format!("must be at least the cutter diameter ({cutter} mm): the mold mill cannot cut a thinner wall"),
         ));
     }
+    let hardware = MODULE_HARDWARE
+        .iter()
+        .map(|&(role, name, qty)| {
+            Ok(HardwareUse {
+                role: role.to_string(),
+                item: lookup(&catalog.hardware, "hardware", "hardware", name)?,
+                qty,
+            })
+        })
+        .collect::<Result<Vec<_>, DesignError>>()?;
     let design = ResolvedDesign {
+        hardware,
         component_clearance_mm: in_range(
             "component_clearance_mm",
             input

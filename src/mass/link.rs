@@ -1,5 +1,6 @@
 //! The mass report: parts, components, the module and the gait link.
 
+use super::hardware::place_hardware;
 use super::rigid_body::{RigidBody, M_PER_MM};
 use crate::design::ResolvedDesign;
 use crate::parts::{Carrier, ModuleParts, PartKind};
@@ -44,6 +45,8 @@ pub struct ModuleMass {
     pub parts_mass_kg: f64,
     /// Purchased components' mass, kg.
     pub components_mass_kg: f64,
+    /// Purchased hardware's mass, kg.
+    pub hardware_mass_kg: f64,
     /// Centre of mass in the module frame, m.
     pub com_m: [f64; 3],
     /// Inertia about the centre of mass, kg·m².
@@ -83,6 +86,8 @@ pub struct MassReport {
     pub parts: Vec<BodyMass>,
     /// The purchased components.
     pub components: Vec<BodyMass>,
+    /// The purchased hardware (rods, ball links, screws, nuts, ties).
+    pub hardware: Vec<BodyMass>,
     /// The whole module.
     pub module: ModuleMass,
     /// The gait link.
@@ -156,10 +161,19 @@ pub fn mass_report(design: &ResolvedDesign, parts: &ModuleParts) -> MassReport {
             )
         })
         .collect();
-    let all: Vec<&BodyMass> = part_masses.iter().chain(components.iter()).collect();
+    let hardware: Vec<BodyMass> = place_hardware(design, parts)
+        .into_iter()
+        .map(|h| body_mass(&h.name, Some(h.carrier), &h.catalog_name, None, h.body))
+        .collect();
+    let all: Vec<&BodyMass> = part_masses
+        .iter()
+        .chain(components.iter())
+        .chain(hardware.iter())
+        .collect();
     let module = RigidBody::combine(all.iter().map(|b| &b.body).collect::<Vec<_>>());
     let parts_mass: f64 = part_masses.iter().map(|b| b.mass_kg).sum();
     let components_mass: f64 = components.iter().map(|b| b.mass_kg).sum();
+    let hardware_mass: f64 = hardware.iter().map(|b| b.mass_kg).sum();
     // The link: cross and casing 2 (with what it carries) of this module, and
     // casing 1 (with what it carries) of the next module, one link further on.
     let length_m = parts.layout.link_length_mm * M_PER_MM;
@@ -183,10 +197,12 @@ pub fn mass_report(design: &ResolvedDesign, parts: &ModuleParts) -> MassReport {
     MassReport {
         parts: part_masses,
         components,
+        hardware,
         module: ModuleMass {
             mass_kg: module.mass_kg,
             parts_mass_kg: parts_mass,
             components_mass_kg: components_mass,
+            hardware_mass_kg: hardware_mass,
             com_m: module.com_m.coords.into(),
             inertia_kg_m2: matrix_rows(&module.inertia_kg_m2),
             thin_rod_guess_kg: THIN_ROD_GUESS_KG,
@@ -212,9 +228,100 @@ impl MassReport {
             .parts
             .iter()
             .chain(self.components.iter())
+            .chain(self.hardware.iter())
             .filter(|b| owner(b) == Some(kind))
             .map(|b| &b.body)
             .collect();
         RigidBody::combine(bodies)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::catalog::load_builtin;
+    use crate::design::{resolve, DesignInput};
+    use crate::parts::build_module;
+    use approx::assert_relative_eq;
+
+    fn reference() -> (ResolvedDesign, MassReport) {
+        let d = resolve(&DesignInput::default(), &load_builtin().unwrap()).unwrap();
+        let parts = build_module(&d).unwrap();
+        let m = mass_report(&d, &parts);
+        (d, m)
+    }
+
+    #[test]
+    fn module_mass_is_the_sum_of_everything_built_into_it() {
+        let (d, m) = reference();
+        let parts: f64 = m
+            .parts
+            .iter()
+            .map(|p| p.volume_m3.unwrap() * d.material.density_kg_m3)
+            .sum();
+        let components = 2.0 * d.servo.mass_g + d.battery.mass_g + d.board.mass_g + d.switch.mass_g;
+        assert_relative_eq!(m.module.parts_mass_kg, parts, max_relative = 1e-9);
+        assert_relative_eq!(
+            m.module.components_mass_kg,
+            components * 1e-3,
+            max_relative = 1e-12
+        );
+        assert_relative_eq!(
+            m.module.mass_kg,
+            m.module.parts_mass_kg + m.module.components_mass_kg + m.module.hardware_mass_kg,
+            max_relative = 1e-12
+        );
+    }
+
+    #[test]
+    fn hardware_mass_follows_the_bill_with_rods_cut_to_length() {
+        let (d, m) = reference();
+        let parts = build_module(&d).unwrap();
+        let rod = d.hardware.iter().find(|h| h.role == "push_rod").unwrap();
+        let rod_kg: f64 = parts
+            .rods
+            .iter()
+            .map(|r| r.rod_length_mm * rod.item.mass_g / rod.item.length_mm * 1e-3)
+            .sum();
+        let others_kg: f64 = d
+            .hardware
+            .iter()
+            .filter(|h| h.role != "push_rod")
+            .map(|h| h.qty as f64 * h.item.mass_g * 1e-3)
+            .sum();
+        assert_relative_eq!(
+            m.module.hardware_mass_kg,
+            rod_kg + others_kg,
+            max_relative = 1e-12
+        );
+    }
+
+    #[test]
+    fn the_three_carriers_partition_the_module() {
+        let (_, m) = reference();
+        let bodies =
+            [PartKind::Casing1, PartKind::Casing2, PartKind::Cross].map(|k| m.carried_by(k));
+        let whole = RigidBody::combine(bodies.iter());
+        assert_relative_eq!(whole.mass_kg, m.module.mass_kg, max_relative = 1e-12);
+        assert_relative_eq!(
+            whole.com_m.coords,
+            nalgebra::Vector3::from(m.module.com_m),
+            epsilon = 1e-12
+        );
+    }
+
+    #[test]
+    fn the_link_has_the_module_mass_and_a_pitch_inertia_between_bounds() {
+        let (_, m) = reference();
+        // Every link is one module's worth of bodies, rearranged.
+        assert_relative_eq!(m.link.mass_kg, m.module.mass_kg, max_relative = 1e-12);
+        // Its pitch inertia is positive and below that of all its mass at
+        // the ends (m l²/4), the loosest physical bound.
+        let l = m.link.length_m;
+        assert!(m.link.izz_kg_m2 > 0.0 && m.link.izz_kg_m2 < m.link.mass_kg * l * l / 4.0);
+        assert!(
+            m.link.com_m[0] > 0.0 && m.link.com_m[0] < l,
+            "link centre of mass lies between its axes"
+        );
     }
 }

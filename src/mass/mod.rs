@@ -15,6 +15,7 @@
 //! what it carries, plus casing half 1 of the next module (one link length
 //! further along x) with what it carries.
 
+mod hardware;
 mod link;
 mod rigid_body;
 

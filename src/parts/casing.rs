@@ -59,6 +59,29 @@ fn hole_region(h: &HolePlan) -> Aabb {
     Aabb { min, max }
 }
 
+/// Prefix of the drilled holes a 0-80 mounting screw goes into.
+pub const SCREW_HOLE_PREFIX: &str = "screw_hole";
+/// Name of the drilled hole a push-rod ball stud goes into.
+pub const STUD_HOLE: &str = "ball_stud_hole";
+
+fn named_holes(servo: &[HolePlan], board: &[HolePlan], stud: HolePlan) -> Vec<(String, HolePlan)> {
+    let screws = servo
+        .iter()
+        .chain(board)
+        .enumerate()
+        .map(|(i, h)| (format!("{SCREW_HOLE_PREFIX}_{}", i + 1), *h));
+    screws.chain([(STUD_HOLE.to_string(), stud)]).collect()
+}
+
+fn drilled(name: &str, h: &HolePlan) -> Feature {
+    feature(
+        name,
+        FeatureKind::Drilled,
+        hole_region(h),
+        Some([Axis::X, Axis::Y, Axis::Z][h.axis]),
+    )
+}
+
 fn feature(name: &str, kind: FeatureKind, region: Aabb, axis: Option<Axis>) -> Feature {
     Feature {
         name: name.to_string(),
@@ -176,26 +199,13 @@ pub(super) fn casing_1(l: &Layout, d: &ResolvedDesign) -> Result<Part, GeometryE
         -e,
         e,
     )?);
-    let holes: Vec<HolePlan> = l
-        .servo_yaw
-        .holes
-        .iter()
-        .copied()
-        .chain([lever_hole])
-        .collect();
-    for h in &holes {
+    let holes = named_holes(&l.servo_yaw.holes, &[], lever_hole);
+    for (_, h) in &holes {
         cuts.push(hole(h)?);
     }
     let mesh = difference_all(&solid, &cuts)?;
     let mut features = vec![bore_feature("pitch_pin_bores", Axis::Y, l)];
-    features.extend(holes.iter().enumerate().map(|(i, h)| {
-        feature(
-            &format!("mounting_hole_{}", i + 1),
-            FeatureKind::Drilled,
-            hole_region(h),
-            Some(Axis::Y),
-        )
-    }));
+    features.extend(holes.iter().map(|(name, h)| drilled(name, h)));
     features.push(feature(
         "yaw_servo_pocket",
         FeatureKind::Molded,
@@ -247,15 +257,8 @@ pub(super) fn casing_2(l: &Layout, d: &ResolvedDesign) -> Result<Part, GeometryE
         e,
     )?);
     cuts.push(socket);
-    let holes: Vec<HolePlan> = l
-        .servo_pitch
-        .holes
-        .iter()
-        .chain(l.board_holes.iter())
-        .copied()
-        .chain([lever_hole])
-        .collect();
-    for h in &holes {
+    let holes = named_holes(&l.servo_pitch.holes, &l.board_holes, lever_hole);
+    for (_, h) in &holes {
         cuts.push(hole(h)?);
     }
     let mesh = difference_all(&solid, &cuts)?;
@@ -285,15 +288,7 @@ pub(super) fn casing_2(l: &Layout, d: &ResolvedDesign) -> Result<Part, GeometryE
         },
         Some(Axis::X),
     ));
-    features.extend(holes.iter().enumerate().map(|(i, h)| {
-        let axis = [Axis::X, Axis::Y, Axis::Z][h.axis];
-        feature(
-            &format!("mounting_hole_{}", i + 1),
-            FeatureKind::Drilled,
-            hole_region(h),
-            Some(axis),
-        )
-    }));
+    features.extend(holes.iter().map(|(name, h)| drilled(name, h)));
     features.push(feature(
         "pitch_servo_pocket",
         FeatureKind::Molded,

@@ -15,6 +15,7 @@ mod cross;
 pub mod layout;
 mod model;
 
+pub use casing::{SCREW_HOLE_PREFIX, STUD_HOLE};
 pub use layout::check_layout_fits;
 pub use model::*;
 
