@@ -274,3 +274,24 @@ fn a_bigger_servo_makes_a_bigger_module() {
         );
     }
 }
+
+#[test]
+fn a_one_cell_pack_is_built_but_warned_about() {
+    let dir = scratch("one_cell");
+    let out = modgen(&[
+        "build",
+        "--battery",
+        "adafruit-1317",
+        "--json",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(out.status.success());
+    let doc: Value = serde_json::from_slice(&out.stdout).unwrap();
+    let w = doc["summary"]["warnings"].as_array().unwrap();
+    assert_eq!(w.len(), 1, "{w:?}");
+    assert!(w[0].as_str().unwrap().contains("boost converter"));
+    let reference = modgen(&["build", "--json", "--out", dir.to_str().unwrap()]);
+    let doc: Value = serde_json::from_slice(&reference.stdout).unwrap();
+    assert!(doc["summary"]["warnings"].as_array().unwrap().is_empty());
+}

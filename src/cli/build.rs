@@ -69,6 +69,9 @@ pub fn run(args: BuildArgs) -> Result<(), CliError> {
         summary.height_m * 1e3,
         summary.frontal_section_bbox_m2 * 1e4
     );
+    for w in &summary.warnings {
+        println!("  warning: {w}");
+    }
     println!(
         "  wrote {} files below {}",
         written.len(),
