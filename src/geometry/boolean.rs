@@ -43,6 +43,17 @@ pub fn union(a: &Mesh, b: &Mesh) -> Result<Mesh, GeometryError> {
 }
 
 /// `a − b`.
+///
+/// ```
+/// use modgen::geometry::{check_solid, cuboid, cylinder_between, difference, Axis};
+/// use nalgebra::Point3;
+/// let plate = cuboid(Point3::new(0.0, 0.0, 0.0), Point3::new(10.0, 10.0, 2.0)).unwrap();
+/// // The drill overshoots both faces it cuts through.
+/// let drill = cylinder_between(Axis::Z, Point3::new(5.0, 5.0, 0.0), 1.0, -1.0, 3.0).unwrap();
+/// let holed = difference(&plate, &drill).unwrap();
+/// assert!(check_solid("plate", &holed).is_ok());
+/// assert!(holed.signed_volume() < 200.0 && holed.signed_volume() > 200.0 - 2.0 * std::f64::consts::PI);
+/// ```
 pub fn difference(a: &Mesh, b: &Mesh) -> Result<Mesh, GeometryError> {
     apply(a, b, OpType::Subtract, "difference")
 }

@@ -30,6 +30,20 @@ impl RigidBody {
 
     /// A uniform solid box of `mass_kg` filling `aabb` (mm). Closed form:
     /// I_xx = m (b² + c²) / 12 with b, c the other two edges.
+    ///
+    /// ```
+    /// use modgen::geometry::{cuboid, Aabb};
+    /// use modgen::mass::RigidBody;
+    /// use nalgebra::Point3;
+    /// // A 100 × 20 × 10 mm urethane bar (1150 kg/m³): 23 g.
+    /// let (min, max) = (Point3::new(0.0, 0.0, 0.0), Point3::new(100.0, 20.0, 10.0));
+    /// let exact = RigidBody::uniform_box(0.023, &Aabb { min, max });
+    /// let meshed = RigidBody::from_mesh(&cuboid(min, max).unwrap(), 1150.0);
+    /// assert!((meshed.mass_kg - 0.023).abs() < 1e-12);
+    /// // About y: m (a² + c²) / 12 = 0.023 × (0.1² + 0.01²) / 12.
+    /// assert!((exact.inertia_kg_m2[(1, 1)] - 0.023 * (0.01 + 0.0001) / 12.0).abs() < 1e-15);
+    /// assert!((meshed.inertia_kg_m2[(1, 1)] - exact.inertia_kg_m2[(1, 1)]).abs() < 1e-15);
+    /// ```
     pub fn uniform_box(mass_kg: f64, aabb: &Aabb) -> Self {
         let s = aabb.size() * M_PER_MM;
         let (a2, b2, c2) = (s.x * s.x, s.y * s.y, s.z * s.z);
