@@ -168,3 +168,30 @@ fn malformed_catalog_file() {
     let p = write("bad_catalog", "cat.toml", "[[servo]]\nname = \"x\"\n");
     rejects("bad_catalog", &["--catalog", &p], &["catalog", "cat.toml"]);
 }
+
+#[test]
+fn walls_too_thick_for_the_width_limit_name_the_wall_not_the_servo() {
+    rejects(
+        "thick_walls",
+        &["--clearance", "4.5", "--wall", "12"],
+        &["wall_mm = 12", "max_width_mm = 60"],
+    );
+    // Raising the limit lets the same design through.
+    let dir = scratch("thick_walls_allowed");
+    let out = modgen(&[
+        "build",
+        "--clearance",
+        "4.5",
+        "--wall",
+        "12",
+        "--max-width",
+        "80",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}

@@ -50,6 +50,9 @@ pub struct DesignFlags {
     /// Joint range required either way on each axis, degrees.
     #[arg(long, value_name = "DEG", allow_negative_numbers = true)]
     pub joint_range: Option<f64>,
+    /// Largest module width over the push-rods a layout may have, mm.
+    #[arg(long, value_name = "MM", allow_negative_numbers = true)]
+    pub max_width: Option<f64>,
 }
 
 impl DesignFlags {
@@ -67,6 +70,7 @@ impl DesignFlags {
             joint_gap_mm: self.joint_gap,
             pin_diameter_mm: self.pin_diameter,
             joint_range_deg: self.joint_range,
+            max_width_mm: self.max_width,
             ..DesignInput::default()
         }
     }

@@ -435,17 +435,37 @@ impl Layout {
 pub fn check_layout_fits(d: &ResolvedDesign) -> Result<(), DesignError> {
     let l = layout(d);
     let w = l.width_over_rods();
-    if w > d.max_width_mm {
-        return Err(DesignError::bad(
-            "servo",
-            &d.servo.name,
-            format!(
-                "too big for any layout: the module would be {w:.1} mm wide over the push-rods, allowed at most max_width_mm = {} mm",
-                d.max_width_mm
-            ),
-        ));
+    if w <= d.max_width_mm {
+        return Ok(());
     }
-    Ok(())
+    // Name what sets the width: the widest component, or the walls and
+    // clearances around it.
+    let widest = l.width_in - 2.0 * d.component_clearance_mm;
+    let margins = 2.0 * (d.component_clearance_mm + d.wall_mm);
+    let (field, value, why) = if widest >= margins {
+        (
+            "servo",
+            d.servo.name.clone(),
+            "too big for any layout".to_string(),
+        )
+    } else {
+        (
+            "wall_mm",
+            d.wall_mm.to_string(),
+            format!(
+                "with component_clearance_mm = {} the walls and clearances add {margins:.1} mm",
+                d.component_clearance_mm
+            ),
+        )
+    };
+    Err(DesignError::bad(
+        field,
+        value,
+        format!(
+            "{why}: the module would be {w:.1} mm wide over the push-rods ({widest:.1} mm widest component), allowed at most max_width_mm = {} mm (--max-width)",
+            d.max_width_mm
+        ),
+    ))
 }
 
 #[cfg(test)]
