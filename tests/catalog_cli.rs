@@ -1,8 +1,10 @@
 //! `modgen catalog list|show` end to end: JSON shape, user catalogs that add
 //! and override entries, and exit code 2 with a one-line message for bad input.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+mod common;
+use common::{modgen, scratch, write};
+
+use std::process::Output;
 
 const KINDS: [&str; 6] = [
     "servos",
@@ -13,34 +15,12 @@ const KINDS: [&str; 6] = [
     "materials",
 ];
 
-fn modgen(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_modgen"))
-        .args(args)
-        .output()
-        .expect("run modgen")
-}
-
 fn stdout(o: &Output) -> String {
     String::from_utf8(o.stdout.clone()).unwrap()
 }
 
 fn stderr(o: &Output) -> String {
     String::from_utf8(o.stderr.clone()).unwrap()
-}
-
-/// A fresh scratch folder for one test.
-fn scratch(test: &str) -> PathBuf {
-    let dir =
-        std::env::temp_dir().join(format!("modgen-catalog-cli-{}-{test}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-fn write(dir: &Path, name: &str, text: &str) -> String {
-    let p = dir.join(name);
-    std::fs::write(&p, text).unwrap();
-    p.display().to_string()
 }
 
 /// Asserts exit code 2, nothing on stdout and one `modgen: ` line on stderr

@@ -1,28 +1,10 @@
 //! Bad design input through `modgen build`: exit code 2, a one-line message
 //! naming the field, the value and what is allowed, and nothing written.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+mod common;
+use common::{modgen, scratch, write};
 
-fn modgen(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_modgen"))
-        .args(args)
-        .output()
-        .expect("run modgen")
-}
-
-fn scratch(test: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("modgen-design-cli-{}-{test}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-fn write(dir: &Path, name: &str, text: &str) -> String {
-    let p = dir.join(name);
-    std::fs::write(&p, text).unwrap();
-    p.display().to_string()
-}
+use std::path::Path;
 
 /// Runs `modgen build --out <fresh dir> ARGS` and asserts a bad-input exit:
 /// code 2, one stderr line holding every needle, no output folder created.
@@ -199,4 +181,45 @@ fn malformed_user_catalog_in_build_exits_2() {
     let cat = write(&dir, "cat.toml", "[[battery]]\nname = \"b\"\ncolour = 1\n");
     assert_rejected(&dir, &["--catalog", &cat], &["cat.toml"]);
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn tooling_board_is_not_a_casting_material() {
+    let dir = scratch("tooling-as-part");
+    assert_rejected(
+        &dir,
+        &["--material", "tooling-board-md"],
+        &["material = tooling-board-md", "casting"],
+    );
+}
+
+#[test]
+fn design_file_with_a_syntax_error_names_the_file() {
+    let dir = scratch("syntax");
+    let p = write(&dir, "design.toml", "servo = \"hs55\"\nwall_mm = [\n");
+    assert_rejected(&dir, &["--design", &p], &["design file", "design.toml"]);
+}
+
+#[test]
+fn walls_too_thick_for_the_width_limit_name_the_wall_not_the_servo() {
+    let dir = scratch("thick-walls");
+    assert_rejected(
+        &dir,
+        &["--clearance", "4.5", "--wall", "12"],
+        &["wall_mm = 12", "max_width_mm = 60"],
+    );
+    // Raising the limit lets the same design through.
+    let out = dir.join("allowed").display().to_string();
+    let o = modgen(&[
+        "build",
+        "--clearance",
+        "4.5",
+        "--wall",
+        "12",
+        "--max-width",
+        "80",
+        "--out",
+        &out,
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
 }

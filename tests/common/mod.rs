@@ -51,3 +51,10 @@ pub fn require_tool(name: &str) {
         "{name} is not installed: run `bash .ci/setup` (the README's test command does)"
     );
 }
+
+/// Writes `text` to `dir/name` and returns the path as a string.
+pub fn write(dir: &Path, name: &str, text: &str) -> String {
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
+    p.display().to_string()
+}
