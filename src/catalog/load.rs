@@ -52,116 +52,12 @@ pub fn parse_catalog(text: &str, path: &str, into: &mut Catalog) -> Result<(), C
             },
         }
     })?;
-    for s in file.servo {
-        validate_servo(&s)?;
-        validate_estimated("servo", &s.name, &s, &s.provenance)?;
-        into.servos.insert(s.name.clone(), s);
-    }
-    for b in file.battery {
-        validate_common(
-            "battery",
-            &b.name,
-            &b.provenance,
-            &b.price_usd,
-            &b.body_mm,
-            b.mass_g,
-        )?;
-        positive("battery", &b.name, "capacity_mah", b.capacity_mah)?;
-        positive("battery", &b.name, "nominal_v", b.nominal_v)?;
-        positive("battery", &b.name, "c_rating", b.c_rating)?;
-        if b.cells == 0 {
-            return Err(bad("battery", &b.name, "cells", "0", "at least 1"));
-        }
-        validate_estimated("battery", &b.name, &b, &b.provenance)?;
-        into.batteries.insert(b.name.clone(), b);
-    }
-    for b in file.board {
-        validate_common(
-            "board",
-            &b.name,
-            &b.provenance,
-            &b.price_usd,
-            &b.body_mm,
-            b.mass_g,
-        )?;
-        positive("board", &b.name, "output_v", b.output_v)?;
-        if !(b.input_v[0] > 0.0 && b.input_v[1] >= b.input_v[0]) {
-            return Err(bad(
-                "board",
-                &b.name,
-                "input_v",
-                &format!("{:?}", b.input_v),
-                "[low, high] with 0 < low <= high",
-            ));
-        }
-        validate_estimated("board", &b.name, &b, &b.provenance)?;
-        into.boards.insert(b.name.clone(), b);
-    }
-    for s in file.switch {
-        validate_common(
-            "switch",
-            &s.name,
-            &s.provenance,
-            &s.price_usd,
-            &s.body_mm,
-            s.mass_g,
-        )?;
-        positive("switch", &s.name, "lever_length_mm", s.lever_length_mm)?;
-        positive("switch", &s.name, "lever_diameter_mm", s.lever_diameter_mm)?;
-        validate_estimated("switch", &s.name, &s, &s.provenance)?;
-        into.switches.insert(s.name.clone(), s);
-    }
-    for h in file.hardware {
-        validate_provenance("hardware", &h.name, &h.provenance)?;
-        positive("hardware", &h.name, "diameter_mm", h.diameter_mm)?;
-        if !(h.length_mm.is_finite() && h.length_mm >= 0.0) {
-            return Err(bad(
-                "hardware",
-                &h.name,
-                "length_mm",
-                &h.length_mm.to_string(),
-                "zero (does not apply) or a positive number",
-            ));
-        }
-        let dims = [h.diameter_mm, h.length_mm.max(h.diameter_mm), h.diameter_mm];
-        validate_common(
-            "hardware",
-            &h.name,
-            &h.provenance,
-            &h.price_usd,
-            &dims,
-            h.mass_g,
-        )?;
-        validate_estimated("hardware", &h.name, &h, &h.provenance)?;
-        into.hardware.insert(h.name.clone(), h);
-    }
-    for m in file.material {
-        validate_provenance("material", &m.name, &m.provenance)?;
-        positive("material", &m.name, "density_kg_m3", m.density_kg_m3)?;
-        if !MATERIAL_KINDS.contains(&m.kind.as_str()) {
-            return Err(bad(
-                "material",
-                &m.name,
-                "kind",
-                &m.kind,
-                "casting, tooling or injection",
-            ));
-        }
-        if let Some(t) = m.tensile_mpa {
-            positive("material", &m.name, "tensile_mpa", t)?;
-        }
-        if !(m.price_usd_per_kg.is_finite() && m.price_usd_per_kg >= 0.0) {
-            return Err(bad(
-                "material",
-                &m.name,
-                "price_usd_per_kg",
-                &m.price_usd_per_kg.to_string(),
-                "a non-negative number",
-            ));
-        }
-        validate_estimated("material", &m.name, &m, &m.provenance)?;
-        into.materials.insert(m.name.clone(), m);
-    }
+    merge(file.servo, &mut into.servos)?;
+    merge(file.battery, &mut into.batteries)?;
+    merge(file.board, &mut into.boards)?;
+    merge(file.switch, &mut into.switches)?;
+    merge(file.hardware, &mut into.hardware)?;
+    merge(file.material, &mut into.materials)?;
     Ok(())
 }
 
@@ -186,6 +82,172 @@ pub fn load_with_user_file(path: Option<&std::path::Path>) -> Result<Catalog, Ca
         parse_catalog(&text, &shown, &mut cat)?;
     }
     Ok(cat)
+}
+
+/// What loading needs to know of a catalog entry of one kind.
+trait Entry: serde::Serialize {
+    /// The kind's name in messages (`servo`, `battery`, ...).
+    const KIND: &'static str;
+    fn name(&self) -> &str;
+    fn provenance(&self) -> &Provenance;
+    /// Body dimensions (mm), mass (g) and price breaks of a purchased item;
+    /// `None` for materials.
+    fn purchased(&self) -> Option<([f64; 3], f64, &[PriceBreak])>;
+    /// The checks particular to the kind.
+    fn validate_own(&self) -> Result<(), CatalogError>;
+}
+
+/// Validates each entry and inserts it, replacing one of the same name.
+fn merge<T: Entry>(
+    entries: Vec<T>,
+    into: &mut std::collections::BTreeMap<String, T>,
+) -> Result<(), CatalogError> {
+    for e in entries {
+        validate_provenance(T::KIND, e.name(), e.provenance())?;
+        if let Some((dims, mass_g, price)) = e.purchased() {
+            validate_purchased(T::KIND, e.name(), &dims, mass_g, price)?;
+        }
+        e.validate_own()?;
+        validate_estimated(T::KIND, e.name(), &e, e.provenance())?;
+        into.insert(e.name().to_string(), e);
+    }
+    Ok(())
+}
+
+macro_rules! entry_basics {
+    ($kind:literal) => {
+        const KIND: &'static str = $kind;
+        fn name(&self) -> &str {
+            &self.name
+        }
+        fn provenance(&self) -> &Provenance {
+            &self.provenance
+        }
+    };
+}
+
+impl Entry for Servo {
+    entry_basics!("servo");
+    fn purchased(&self) -> Option<([f64; 3], f64, &[PriceBreak])> {
+        Some((self.body_mm, self.mass_g, &self.price_usd))
+    }
+    fn validate_own(&self) -> Result<(), CatalogError> {
+        validate_servo(self)
+    }
+}
+
+impl Entry for Battery {
+    entry_basics!("battery");
+    fn purchased(&self) -> Option<([f64; 3], f64, &[PriceBreak])> {
+        Some((self.body_mm, self.mass_g, &self.price_usd))
+    }
+    fn validate_own(&self) -> Result<(), CatalogError> {
+        positive("battery", &self.name, "capacity_mah", self.capacity_mah)?;
+        positive("battery", &self.name, "nominal_v", self.nominal_v)?;
+        positive("battery", &self.name, "c_rating", self.c_rating)?;
+        if self.cells == 0 {
+            return Err(bad("battery", &self.name, "cells", "0", "at least 1"));
+        }
+        Ok(())
+    }
+}
+
+impl Entry for Board {
+    entry_basics!("board");
+    fn purchased(&self) -> Option<([f64; 3], f64, &[PriceBreak])> {
+        Some((self.body_mm, self.mass_g, &self.price_usd))
+    }
+    fn validate_own(&self) -> Result<(), CatalogError> {
+        positive("board", &self.name, "output_v", self.output_v)?;
+        if !(self.input_v[0] > 0.0 && self.input_v[1] >= self.input_v[0]) {
+            let shown = format!("{:?}", self.input_v);
+            return Err(bad(
+                "board",
+                &self.name,
+                "input_v",
+                &shown,
+                "[low, high] with 0 < low <= high",
+            ));
+        }
+        Ok(())
+    }
+}
+
+impl Entry for Switch {
+    entry_basics!("switch");
+    fn purchased(&self) -> Option<([f64; 3], f64, &[PriceBreak])> {
+        Some((self.body_mm, self.mass_g, &self.price_usd))
+    }
+    fn validate_own(&self) -> Result<(), CatalogError> {
+        positive(
+            "switch",
+            &self.name,
+            "lever_length_mm",
+            self.lever_length_mm,
+        )?;
+        positive(
+            "switch",
+            &self.name,
+            "lever_diameter_mm",
+            self.lever_diameter_mm,
+        )
+    }
+}
+
+impl Entry for Hardware {
+    entry_basics!("hardware");
+    fn purchased(&self) -> Option<([f64; 3], f64, &[PriceBreak])> {
+        // A round part's envelope: diameter × length × diameter.
+        let d = self.diameter_mm;
+        Some(([d, self.length_mm.max(d), d], self.mass_g, &self.price_usd))
+    }
+    fn validate_own(&self) -> Result<(), CatalogError> {
+        positive("hardware", &self.name, "diameter_mm", self.diameter_mm)?;
+        if !(self.length_mm.is_finite() && self.length_mm >= 0.0) {
+            let shown = self.length_mm.to_string();
+            return Err(bad(
+                "hardware",
+                &self.name,
+                "length_mm",
+                &shown,
+                "zero (does not apply) or a positive number",
+            ));
+        }
+        Ok(())
+    }
+}
+
+impl Entry for Material {
+    entry_basics!("material");
+    fn purchased(&self) -> Option<([f64; 3], f64, &[PriceBreak])> {
+        None
+    }
+    fn validate_own(&self) -> Result<(), CatalogError> {
+        positive("material", &self.name, "density_kg_m3", self.density_kg_m3)?;
+        if !MATERIAL_KINDS.contains(&self.kind.as_str()) {
+            return Err(bad(
+                "material",
+                &self.name,
+                "kind",
+                &self.kind,
+                "casting, tooling or injection",
+            ));
+        }
+        if let Some(t) = self.tensile_mpa {
+            positive("material", &self.name, "tensile_mpa", t)?;
+        }
+        if !(self.price_usd_per_kg.is_finite() && self.price_usd_per_kg >= 0.0) {
+            let shown = self.price_usd_per_kg.to_string();
+            return Err(bad(
+                "material",
+                &self.name,
+                "price_usd_per_kg",
+                &shown,
+                "a non-negative number",
+            ));
+        }
+        Ok(())
+    }
 }
 
 fn bad(kind: &'static str, name: &str, field: &str, value: &str, allowed: &str) -> CatalogError {
@@ -232,15 +294,13 @@ fn validate_provenance(kind: &'static str, name: &str, p: &Provenance) -> Result
     Ok(())
 }
 
-fn validate_common(
+fn validate_purchased(
     kind: &'static str,
     name: &str,
-    p: &Provenance,
-    price: &[PriceBreak],
     dims: &[f64; 3],
     mass_g: f64,
+    price: &[PriceBreak],
 ) -> Result<(), CatalogError> {
-    validate_provenance(kind, name, p)?;
     for (i, d) in dims.iter().enumerate() {
         positive(kind, name, &format!("body_mm[{i}]"), *d)?;
     }
@@ -275,14 +335,6 @@ fn validate_common(
 }
 
 fn validate_servo(s: &Servo) -> Result<(), CatalogError> {
-    validate_common(
-        "servo",
-        &s.name,
-        &s.provenance,
-        &s.price_usd,
-        &s.body_mm,
-        s.mass_g,
-    )?;
     for (field, v) in [
         ("ear_span_mm", s.ear_span_mm),
         ("ear_thickness_mm", s.ear_thickness_mm),
