@@ -1,1 +1,341 @@
-//! Stage: checks (being written).
+//! Stage: design checks. Each check turns a question a designer asks into a
+//! number with a limit and a verdict.
+//!
+//! # Purpose and design
+//! The stage reads only plain data: the [`ResolvedDesign`] and the
+//! [`ModuleParts`] the parts stage produced (meshes, features, components,
+//! push-rods, key dimensions). One file per check, each a small function
+//! returning its [`CheckResult`]s plus the detailed data behind them:
+//!
+//! | file | question |
+//! |---|---|
+//! | [`range_of_motion`] | how far can each joint turn before two bodies touch? |
+//! | [`linkage`] | what servo angle and torque ratio does each joint angle need? |
+//! | [`cross_section`] | how big is the module seen from the front, and the gait envelope? |
+//! | [`walls`] | are walls thick enough for the cutter, pockets clear, nothing interfering? |
+//! | [`moldability`] | can each casing half leave its two-piece mold? |
+//! | [`machinability`] | can a vertical cutter mill each mold half's cavity? |
+//!
+//! A failed check is a result (`pass: false`), never an error: [`run_all`]
+//! fails only when a mesh cannot be turned into a collision shape or the
+//! options are out of range ([`CheckError`]). Lengths are mm and angles
+//! degrees inside the stage, as in the geometry; every JSON field names its
+//! unit.
+
+mod collision;
+pub mod cross_section;
+mod error;
+pub mod linkage;
+pub mod machinability;
+pub mod moldability;
+pub mod range_of_motion;
+mod raycast;
+pub mod walls;
+
+pub use error::CheckError;
+
+use crate::design::ResolvedDesign;
+use crate::parts::ModuleParts;
+use serde::Serialize;
+
+/// Which side of the limit passes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Bound {
+    /// The value must be at least the limit.
+    AtLeast,
+    /// The value must be at most the limit.
+    AtMost,
+}
+
+impl Bound {
+    /// The comparison sign for text output.
+    pub fn symbol(self) -> &'static str {
+        match self {
+            Bound::AtLeast => ">=",
+            Bound::AtMost => "<=",
+        }
+    }
+}
+
+/// One check: a number, its limit and the verdict.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CheckResult {
+    /// Stable name, e.g. `rom_pitch_positive`.
+    pub name: String,
+    /// The measured value, in `unit`.
+    pub value: f64,
+    /// The limit, in `unit`.
+    pub limit: f64,
+    /// Unit of `value` and `limit` (`deg`, `mm`, `mm2`, `cm2`, `count`).
+    pub unit: &'static str,
+    /// Which side of the limit passes.
+    pub bound: Bound,
+    /// True when the value is on the passing side of the limit.
+    pub pass: bool,
+    /// One line saying what was measured and, on failure, where.
+    pub detail: String,
+}
+
+impl CheckResult {
+    /// A result whose verdict follows from `value`, `limit` and `bound`
+    /// (a NaN value fails).
+    pub fn new(
+        name: impl Into<String>,
+        value: f64,
+        limit: f64,
+        unit: &'static str,
+        bound: Bound,
+        detail: impl Into<String>,
+    ) -> Self {
+        let pass = match bound {
+            Bound::AtLeast => value >= limit,
+            Bound::AtMost => value <= limit,
+        };
+        CheckResult {
+            name: name.into(),
+            value,
+            limit,
+            unit,
+            bound,
+            pass,
+            detail: detail.into(),
+        }
+    }
+}
+
+/// Options of the check stage (what is not part of the design itself).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CheckOptions {
+    /// Largest allowed frontal cross-section, cm² (module and gait envelope).
+    pub max_section_cm2: f64,
+    /// Gait lift angle α, degrees: the pitch range must reach it and the gait
+    /// envelope is l sin α plus the module height.
+    pub gait_angle_deg: f64,
+    /// Usable length of cut of the mold cutter, mm. Default 25.4 mm (1 in),
+    /// a long-reach 1/8 in end mill [estimate: no cutter catalog yet].
+    pub cutter_flute_length_mm: f64,
+    /// Smallest acceptable transmission angle of a push-rod linkage,
+    /// degrees. Default 20°: below it most of the rod force loads the pins
+    /// instead of turning the joint (textbooks ask 40° for fast machines;
+    /// a slow servo-driven joint tolerates less).
+    pub min_transmission_angle_deg: f64,
+    /// Coarse step of the range-of-motion sweep, degrees (0.5° moves the
+    /// casing tip at 65 mm by 0.57 mm, less than a 3.2 mm wall or a 1.6 mm
+    /// rod, so no contact is stepped over).
+    pub rom_step_deg: f64,
+    /// Bisection tolerance of the first contact, degrees.
+    pub rom_tolerance_deg: f64,
+    /// Largest angle the sweep looks at, degrees.
+    pub rom_sweep_max_deg: f64,
+    /// Cell size of the machinability height fields, mm.
+    pub machining_grid_mm: f64,
+}
+
+impl Default for CheckOptions {
+    fn default() -> Self {
+        CheckOptions {
+            max_section_cm2: 50.0,
+            gait_angle_deg: 45.0,
+            cutter_flute_length_mm: 25.4,
+            min_transmission_angle_deg: 20.0,
+            rom_step_deg: 0.5,
+            rom_tolerance_deg: 0.01,
+            rom_sweep_max_deg: 90.0,
+            machining_grid_mm: 0.2,
+        }
+    }
+}
+
+impl CheckOptions {
+    /// Rejects values out of range, naming the option, its value and what is
+    /// allowed.
+    pub fn validate(&self) -> Result<(), CheckError> {
+        let rules: [(&'static str, f64, f64, f64); 8] = [
+            ("max_section_cm2", self.max_section_cm2, 0.0, 10_000.0),
+            ("gait_angle_deg", self.gait_angle_deg, 0.0, 90.0),
+            (
+                "cutter_flute_length_mm",
+                self.cutter_flute_length_mm,
+                0.0,
+                500.0,
+            ),
+            (
+                "min_transmission_angle_deg",
+                self.min_transmission_angle_deg,
+                0.0,
+                90.0,
+            ),
+            ("rom_step_deg", self.rom_step_deg, 0.0, 10.0),
+            ("rom_tolerance_deg", self.rom_tolerance_deg, 0.0, 1.0),
+            ("rom_sweep_max_deg", self.rom_sweep_max_deg, 0.0, 180.0),
+            ("machining_grid_mm", self.machining_grid_mm, 0.01, 2.0),
+        ];
+        for (name, value, lo, hi) in rules {
+            if !(value.is_finite() && value > lo && value <= hi) {
+                return Err(CheckError::BadOption {
+                    name,
+                    value,
+                    allowed: format!("more than {lo} and at most {hi}"),
+                });
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Every check's result plus the data behind them.
+#[derive(Debug, Clone, Serialize)]
+pub struct CheckReport {
+    /// All results, in a fixed order.
+    pub checks: Vec<CheckResult>,
+    /// True when every check passed.
+    pub all_pass: bool,
+    /// Range of motion per axis and direction, corners, query count.
+    pub range_of_motion: range_of_motion::RangeOfMotion,
+    /// Push-rod linkages: curves and maps.
+    pub linkages: Vec<linkage::LinkageReport>,
+    /// Frontal silhouette and gait envelope.
+    pub cross_section: cross_section::CrossSection,
+    /// Wall thickness, clearances, interference.
+    pub walls: walls::WallsReport,
+    /// Undercuts and draft per casing half.
+    pub moldability: Vec<moldability::MoldabilityReport>,
+    /// Cutter reach per mold half.
+    pub machinability: Vec<machinability::MachinabilityReport>,
+}
+
+impl CheckReport {
+    /// The results that failed.
+    pub fn failed(&self) -> impl Iterator<Item = &CheckResult> {
+        self.checks.iter().filter(|c| !c.pass)
+    }
+}
+
+/// Runs every check on a built module.
+pub fn run_all(
+    design: &ResolvedDesign,
+    parts: &ModuleParts,
+    opts: &CheckOptions,
+) -> Result<CheckReport, CheckError> {
+    opts.validate()?;
+    let mut checks = Vec::new();
+    let linkages: Vec<linkage::LinkageReport> = parts
+        .rods
+        .iter()
+        .map(|rod| {
+            linkage::check_linkage(
+                rod,
+                range_of_motion::required_range_deg(design, opts, rod.axis),
+                opts,
+            )
+        })
+        .collect();
+    let rom = range_of_motion::check_range_of_motion(design, parts, opts)?;
+    checks.extend(rom.results.iter().cloned());
+    for l in &linkages {
+        checks.extend(l.results.iter().cloned());
+    }
+    let section = cross_section::check_cross_section(parts, opts)?;
+    checks.extend(section.results.iter().cloned());
+    let walls = walls::check_walls(design, parts)?;
+    checks.extend(walls.results.iter().cloned());
+    let moldability: Vec<_> = [&parts.casing_1, &parts.casing_2]
+        .into_iter()
+        .map(moldability::check_moldability)
+        .collect();
+    for m in &moldability {
+        checks.push(m.result.clone());
+    }
+    let machinability: Vec<_> = [&parts.casing_1, &parts.casing_2]
+        .into_iter()
+        .flat_map(|p| machinability::check_machinability(p, design.cutter_diameter_mm, opts))
+        .collect();
+    for m in &machinability {
+        checks.push(m.result.clone());
+    }
+    let all_pass = checks.iter().all(|c| c.pass);
+    Ok(CheckReport {
+        checks,
+        all_pass,
+        range_of_motion: rom,
+        linkages,
+        cross_section: section,
+        walls,
+        moldability,
+        machinability,
+    })
+}
+
+#[cfg(test)]
+pub(crate) mod test_support {
+    use crate::catalog::load_builtin;
+    use crate::design::{resolve, DesignInput, ResolvedDesign};
+    use crate::parts::{build_module, ModuleParts};
+
+    /// The reference design and its parts.
+    pub fn reference() -> (ResolvedDesign, ModuleParts) {
+        design_with(DesignInput::default())
+    }
+
+    /// A design from an input over the defaults, and its parts.
+    pub fn design_with(input: DesignInput) -> (ResolvedDesign, ModuleParts) {
+        let d = resolve(&input, &load_builtin().unwrap()).unwrap();
+        let p = build_module(&d).unwrap();
+        (d, p)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn result_verdicts_follow_the_bound() {
+        assert!(CheckResult::new("a", 5.0, 4.0, "mm", Bound::AtLeast, "").pass);
+        assert!(!CheckResult::new("a", 3.0, 4.0, "mm", Bound::AtLeast, "").pass);
+        assert!(CheckResult::new("a", 3.0, 4.0, "mm", Bound::AtMost, "").pass);
+        assert!(!CheckResult::new("a", f64::NAN, 4.0, "mm", Bound::AtMost, "").pass);
+    }
+
+    #[test]
+    fn bad_options_are_rejected_with_the_name() {
+        let o = CheckOptions {
+            max_section_cm2: -1.0,
+            ..CheckOptions::default()
+        };
+        let e = o.validate().unwrap_err().to_string();
+        assert!(e.contains("max_section_cm2") && e.contains("-1"), "{e}");
+        assert!(CheckOptions::default().validate().is_ok());
+    }
+
+    #[test]
+    fn reference_report_serialises_and_lists_every_check() {
+        let (d, p) = test_support::reference();
+        let r = run_all(&d, &p, &CheckOptions::default()).unwrap();
+        let json = serde_json::to_string(&r).unwrap();
+        for name in [
+            "rom_pitch_positive",
+            "linkage_pitch_servo_travel",
+            "frontal_section",
+            "wall_casing_1",
+            "undercuts_casing_1",
+            "machinability_casing_1_top",
+        ] {
+            assert!(r.checks.iter().any(|c| c.name == name), "{name} missing");
+            assert!(json.contains(name));
+        }
+        for c in &r.checks {
+            eprintln!(
+                "{:40} {:>10.3} {} {:>8.3} {:5} {} | {}",
+                c.name,
+                c.value,
+                c.bound.symbol(),
+                c.limit,
+                c.unit,
+                c.pass,
+                c.detail
+            );
+        }
+    }
+}

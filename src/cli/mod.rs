@@ -8,6 +8,7 @@
 
 mod build;
 mod catalog;
+pub mod check;
 mod design_flags;
 
 pub use design_flags::DesignFlags;
@@ -30,6 +31,9 @@ pub enum Command {
     Build(build::BuildArgs),
     /// List or show catalog entries.
     Catalog(catalog::CatalogArgs),
+    /// Run the design checks: range of motion, linkage, cross-section,
+    /// walls and clearances, moldability, machinability.
+    Check(check::CheckArgs),
 }
 
 /// A failure with its exit code; the message is printed once, prefixed
@@ -83,6 +87,7 @@ pub fn run(cli: Cli) -> i32 {
     let result = match cli.command {
         Command::Build(args) => build::run(args),
         Command::Catalog(args) => catalog::run(args),
+        Command::Check(args) => check::run(args),
     };
     match result {
         Ok(()) => 0,

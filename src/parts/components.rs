@@ -1,7 +1,7 @@
 //! Purchased components placed in their pockets, and the push-rods.
 
 use super::casing::block;
-use super::layout::{BoxPlan, Layout, ServoPlan, ROD_DIAMETER_MM};
+use super::layout::{BoxPlan, Layout, ServoPlan, BALL_RADIUS_MM, ROD_DIAMETER_MM};
 use super::model::{Carrier, ComponentKind, JointAxis, ModuleLayout, PlacedComponent, PushRod};
 use crate::design::ResolvedDesign;
 use crate::geometry::{cylinder_between, union_all, Aabb, Axis, GeometryError, Mesh};
@@ -12,11 +12,18 @@ use nalgebra::{Point3, Vector3};
 const SPLINE_RADIUS_MM: f64 = 2.0;
 
 fn aabb(b: &BoxPlan) -> Aabb {
-    Aabb { min: Point3::new(b.x[0], b.y[0], b.z[0]), max: Point3::new(b.x[1], b.y[1], b.z[1]) }
+    Aabb {
+        min: Point3::new(b.x[0], b.y[0], b.z[0]),
+        max: Point3::new(b.x[1], b.y[1], b.z[1]),
+    }
 }
 
 fn servo_envelope(s: &ServoPlan, d: &ResolvedDesign) -> Result<Mesh, GeometryError> {
-    let y_top = if s.side > 0.0 { s.body.y[1] } else { s.body.y[0] };
+    let y_top = if s.side > 0.0 {
+        s.body.y[1]
+    } else {
+        s.body.y[0]
+    };
     let protrusion = d.servo.shaft_top_z_mm - d.servo.body_mm[2];
     let y_tip = y_top + s.side * protrusion;
     let shaft = cylinder_between(
@@ -26,7 +33,12 @@ fn servo_envelope(s: &ServoPlan, d: &ResolvedDesign) -> Result<Mesh, GeometryErr
         y_top.min(y_tip) - 0.5,
         y_top.max(y_tip),
     )?;
-    union_all(&[block(&s.body)?, block(&s.ears[0])?, block(&s.ears[1])?, shaft])
+    union_all(&[
+        block(&s.body)?,
+        block(&s.ears[0])?,
+        block(&s.ears[1])?,
+        shaft,
+    ])
 }
 
 fn component(
@@ -62,15 +74,69 @@ pub(super) fn place(l: &Layout, d: &ResolvedDesign) -> Result<Vec<PlacedComponen
         sw.z[1] + l.lever.0,
     )?;
     Ok(vec![
-        component("servo_yaw", &d.servo.name, ComponentKind::Servo, Carrier::Casing1, servo_envelope(&l.servo_yaw, d)?, &l.servo_yaw.body, l, d.servo.mass_g),
-        component("battery", &d.battery.name, ComponentKind::Battery, Carrier::Casing1, block(&l.battery)?, &l.battery, l, d.battery.mass_g),
-        component("servo_pitch", &d.servo.name, ComponentKind::Servo, Carrier::Casing2, servo_envelope(&l.servo_pitch, d)?, &l.servo_pitch.body, l, d.servo.mass_g),
-        component("board", &d.board.name, ComponentKind::Board, Carrier::Casing2, block(&l.board)?, &l.board, l, d.board.mass_g),
-        component("switch", &d.switch.name, ComponentKind::Switch, Carrier::Casing2, union_all(&[block(sw)?, lever])?, sw, l, d.switch.mass_g),
+        component(
+            "servo_yaw",
+            &d.servo.name,
+            ComponentKind::Servo,
+            Carrier::Casing1,
+            servo_envelope(&l.servo_yaw, d)?,
+            &l.servo_yaw.body,
+            l,
+            d.servo.mass_g,
+        ),
+        component(
+            "battery",
+            &d.battery.name,
+            ComponentKind::Battery,
+            Carrier::Casing1,
+            block(&l.battery)?,
+            &l.battery,
+            l,
+            d.battery.mass_g,
+        ),
+        component(
+            "servo_pitch",
+            &d.servo.name,
+            ComponentKind::Servo,
+            Carrier::Casing2,
+            servo_envelope(&l.servo_pitch, d)?,
+            &l.servo_pitch.body,
+            l,
+            d.servo.mass_g,
+        ),
+        component(
+            "board",
+            &d.board.name,
+            ComponentKind::Board,
+            Carrier::Casing2,
+            block(&l.board)?,
+            &l.board,
+            l,
+            d.board.mass_g,
+        ),
+        component(
+            "switch",
+            &d.switch.name,
+            ComponentKind::Switch,
+            Carrier::Casing2,
+            union_all(&[block(sw)?, lever])?,
+            sw,
+            l,
+            d.switch.mass_g,
+        ),
     ])
 }
 
-fn rod(axis: JointAxis, servo: &str, carrier: Carrier, s: &ServoPlan, lever: [f64; 3], lever_carrier: Carrier, l: &Layout, d: &ResolvedDesign) -> PushRod {
+fn rod(
+    axis: JointAxis,
+    servo: &str,
+    carrier: Carrier,
+    s: &ServoPlan,
+    lever: [f64; 3],
+    lever_carrier: Carrier,
+    l: &Layout,
+    d: &ResolvedDesign,
+) -> PushRod {
     let shaft = Point3::from(s.shaft);
     let horn = shaft + Vector3::z() * l.horn_r;
     let lever = Point3::from(lever);
@@ -86,6 +152,7 @@ fn rod(axis: JointAxis, servo: &str, carrier: Carrier, s: &ServoPlan, lever: [f6
         lever_carrier,
         rod_length_mm: (horn - lever).norm(),
         rod_diameter_mm: ROD_DIAMETER_MM,
+        ball_radius_mm: BALL_RADIUS_MM,
         servo_travel_deg: d.servo.travel_deg,
     }
 }
@@ -94,8 +161,26 @@ fn rod(axis: JointAxis, servo: &str, carrier: Carrier, s: &ServoPlan, lever: [f6
 /// (servo on casing 1, lever on casing 2).
 pub(super) fn push_rods(l: &Layout, d: &ResolvedDesign) -> Vec<PushRod> {
     vec![
-        rod(JointAxis::Pitch, "servo_pitch", Carrier::Casing2, &l.servo_pitch, l.lever_pitch, Carrier::Casing1, l, d),
-        rod(JointAxis::Yaw, "servo_yaw", Carrier::Casing1, &l.servo_yaw, l.lever_yaw, Carrier::Casing2, l, d),
+        rod(
+            JointAxis::Pitch,
+            "servo_pitch",
+            Carrier::Casing2,
+            &l.servo_pitch,
+            l.lever_pitch,
+            Carrier::Casing1,
+            l,
+            d,
+        ),
+        rod(
+            JointAxis::Yaw,
+            "servo_yaw",
+            Carrier::Casing1,
+            &l.servo_yaw,
+            l.lever_yaw,
+            Carrier::Casing2,
+            l,
+            d,
+        ),
     ]
 }
 

@@ -199,6 +199,8 @@ pub struct PushRod {
     pub rod_length_mm: f64,
     /// Rod diameter, mm.
     pub rod_diameter_mm: f64,
+    /// Radius of the ball link at each rod end, mm.
+    pub ball_radius_mm: f64,
     /// Servo travel either side of neutral, degrees.
     pub servo_travel_deg: f64,
 }

@@ -1,0 +1,491 @@
+//! Machinability preview: where a vertical cutter cannot reach in the
+//! cavity of each stage-1 mold half.
+//!
+//! Each half is seen as a height field over a grid in the parting plane:
+//! the +pull half's mold surface is the part's upper envelope (its top
+//! faces; the parting plane outside the part), machined with the half
+//! turned over, the −pull half's is the lower envelope. The cutter of
+//! radius R is simulated on the grid as in 3-axis CAM "rest machining":
+//! a tool centred at q descends until it rests on the material,
+//! `T(q) = max over |d| ≤ R of (G(q+d) + b(d))`, and the machined surface
+//! at p is the lowest tool surface covering it, `M(p) = min over |p−q| ≤ R
+//! of (T(q) − b(p−q))`, with `b = 0` for a flat end mill and
+//! `b = √(R² − d²)` (then `T` is the ball centre) for a ball end mill. A
+//! cell is too narrow when both tools leave more than [`LEFT_TOLERANCE_MM`]
+//! of material there (flat mills reach floor corners, ball mills curved
+//! troughs), too deep when it lies more than the cutter's flute length
+//! below the highest point of the half.
+//!
+//! The grid (default 0.2 mm) sets the resolution: the cutter is simulated
+//! half a cell under its radius, so a slot or corner within a cell of the
+//! cutter size passes; wall thickness against the cutter is checked
+//! exactly by [`super::walls`].
+
+use super::{Bound, CheckOptions, CheckResult};
+use crate::geometry::Mesh;
+use crate::parts::{Part, PartKind};
+use nalgebra::{Point3, Rotation3, Vector3};
+use serde::Serialize;
+
+/// Material a cutter may leave before a cell counts as unreached, mm: the
+/// 0.05 mm repeatability of a hobby mill (see geometry::CHORD_TOLERANCE_MM).
+pub const LEFT_TOLERANCE_MM: f64 = 0.05;
+
+/// A material height field over a grid, mm.
+#[derive(Debug, Clone)]
+pub struct HeightField {
+    /// x of cell (0, 0)'s centre.
+    pub x0: f64,
+    /// y of cell (0, 0)'s centre.
+    pub y0: f64,
+    /// Cell size.
+    pub cell: f64,
+    /// Cells along x.
+    pub nx: usize,
+    /// Cells along y.
+    pub ny: usize,
+    /// Material top at each cell, row-major (y rows of x cells).
+    pub height: Vec<f64>,
+}
+
+/// Which mold half.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum MoldHalf {
+    /// The half on the +pull side (machined turned over).
+    Top,
+    /// The half on the −pull side.
+    Bottom,
+}
+
+/// The mold-surface height field of one half of `mesh` (in a frame where
+/// the pull is +z, the parting plane at `plane_z`), machining frame
+/// upwards, with a margin of `margin` mm around the part.
+pub fn mold_height_field(
+    mesh: &Mesh,
+    plane_z: f64,
+    half: MoldHalf,
+    cell: f64,
+    margin: f64,
+) -> HeightField {
+    let b = mesh.aabb().expect("a part mesh is not empty");
+    let (x0, y0) = (b.min.x - margin, b.min.y - margin);
+    let nx = ((b.max.x - b.min.x + 2.0 * margin) / cell).ceil() as usize + 1;
+    let ny = ((b.max.y - b.min.y + 2.0 * margin) / cell).ceil() as usize + 1;
+    let mut top = vec![f64::NEG_INFINITY; nx * ny];
+    let mut bot = vec![f64::INFINITY; nx * ny];
+    for [a, bb, c] in mesh.triangles_points() {
+        let det = (bb.x - a.x) * (c.y - a.y) - (c.x - a.x) * (bb.y - a.y);
+        if det.abs() < 1e-12 {
+            continue; // vertical face: no projected area
+        }
+        let lo_x = ((a.x.min(bb.x).min(c.x) - x0) / cell).floor().max(0.0) as usize;
+        let hi_x = (((a.x.max(bb.x).max(c.x) - x0) / cell).ceil() as usize).min(nx - 1);
+        let lo_y = ((a.y.min(bb.y).min(c.y) - y0) / cell).floor().max(0.0) as usize;
+        let hi_y = (((a.y.max(bb.y).max(c.y) - y0) / cell).ceil() as usize).min(ny - 1);
+        for j in lo_y..=hi_y {
+            let y = y0 + j as f64 * cell;
+            for i in lo_x..=hi_x {
+                let x = x0 + i as f64 * cell;
+                let l1 = ((bb.x - x) * (c.y - y) - (c.x - x) * (bb.y - y)) / det;
+                let l2 = ((c.x - x) * (a.y - y) - (a.x - x) * (c.y - y)) / det;
+                let l3 = 1.0 - l1 - l2;
+                if l1 < -1e-9 || l2 < -1e-9 || l3 < -1e-9 {
+                    continue;
+                }
+                let z = l1 * a.z + l2 * bb.z + l3 * c.z;
+                let k = j * nx + i;
+                top[k] = top[k].max(z);
+                bot[k] = bot[k].min(z);
+            }
+        }
+    }
+    let height = (0..nx * ny)
+        .map(|k| {
+            let covered = top[k].is_finite();
+            match half {
+                // Turned over: the material below the part's top surface
+                // becomes material below -z.
+                MoldHalf::Top => -(if covered { top[k] } else { plane_z }),
+                MoldHalf::Bottom => {
+                    if covered {
+                        bot[k]
+                    } else {
+                        plane_z
+                    }
+                }
+            }
+        })
+        .collect();
+    HeightField {
+        x0,
+        y0,
+        cell,
+        nx,
+        ny,
+        height,
+    }
+}
+
+/// Per cell: material the better of a flat and a ball end mill of radius
+/// `r` leaves, mm.
+pub fn rest_material(hf: &HeightField, r: f64) -> Vec<f64> {
+    let k = (r / hf.cell).floor() as i64;
+    let mut offsets: Vec<(i64, i64, f64)> = Vec::new();
+    for dj in -k..=k {
+        for di in -k..=k {
+            let d2 = ((di * di + dj * dj) as f64) * hf.cell * hf.cell;
+            if d2 <= r * r {
+                offsets.push((di, dj, (r * r - d2).sqrt()));
+            }
+        }
+    }
+    let (nx, ny) = (hf.nx as i64, hf.ny as i64);
+    let g = &hf.height;
+    let mut flat_t = vec![f64::NEG_INFINITY; g.len()];
+    let mut ball_c = vec![f64::NEG_INFINITY; g.len()];
+    for j in 0..ny {
+        for i in 0..nx {
+            let (mut f, mut b) = (f64::NEG_INFINITY, f64::NEG_INFINITY);
+            for &(di, dj, bump) in &offsets {
+                let (ii, jj) = (i + di, j + dj);
+                if ii < 0 || jj < 0 || ii >= nx || jj >= ny {
+                    continue;
+                }
+                let h = g[(jj * nx + ii) as usize];
+                f = f.max(h);
+                b = b.max(h + bump);
+            }
+            flat_t[(j * nx + i) as usize] = f;
+            ball_c[(j * nx + i) as usize] = b;
+        }
+    }
+    let mut left = vec![0.0; g.len()];
+    for j in 0..ny {
+        for i in 0..nx {
+            let (mut f, mut b) = (f64::INFINITY, f64::INFINITY);
+            for &(di, dj, bump) in &offsets {
+                let (ii, jj) = (i + di, j + dj);
+                if ii < 0 || jj < 0 || ii >= nx || jj >= ny {
+                    continue;
+                }
+                let q = (jj * nx + ii) as usize;
+                f = f.min(flat_t[q]);
+                b = b.min(ball_c[q] - bump);
+            }
+            let idx = (j * nx + i) as usize;
+            left[idx] = (f.min(b) - g[idx]).max(0.0);
+        }
+    }
+    left
+}
+
+/// A connected set of cells the cutter cannot reach.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct UnreachableRegion {
+    /// `too_narrow` or `too_deep`.
+    pub reason: &'static str,
+    /// Centre in the part frame (x, y), mm.
+    pub centroid_mm: [f64; 2],
+    /// Smallest corner (x, y), mm.
+    pub min_mm: [f64; 2],
+    /// Largest corner (x, y), mm.
+    pub max_mm: [f64; 2],
+    /// Area in the parting plane, mm².
+    pub area_mm2: f64,
+    /// Largest material left (too narrow) or depth below the half's top
+    /// (too deep), mm.
+    pub worst_mm: f64,
+}
+
+/// One mold half's machinability.
+#[derive(Debug, Clone, Serialize)]
+pub struct MachinabilityReport {
+    /// The part the half molds.
+    pub part: PartKind,
+    /// Which half.
+    pub half: MoldHalf,
+    /// Grid cell, mm.
+    pub grid_mm: f64,
+    /// Cutter diameter, mm.
+    pub cutter_diameter_mm: f64,
+    /// Flute length, mm.
+    pub flute_length_mm: f64,
+    /// Deepest point below the half's highest point, mm.
+    pub cavity_depth_mm: f64,
+    /// Total unreachable area, mm².
+    pub unreachable_area_mm2: f64,
+    /// The regions.
+    pub regions: Vec<UnreachableRegion>,
+    /// The check result.
+    #[serde(skip)]
+    pub result: CheckResult,
+}
+
+/// Connected regions (8-neighbour) of cells with the same nonzero class.
+fn cell_regions(hf: &HeightField, class: &[u8], worst: &[f64]) -> Vec<UnreachableRegion> {
+    let (nx, ny) = (hf.nx, hf.ny);
+    let mut seen = vec![false; class.len()];
+    let mut out = Vec::new();
+    for start in 0..class.len() {
+        if class[start] == 0 || seen[start] {
+            continue;
+        }
+        let c = class[start];
+        let mut stack = vec![start];
+        seen[start] = true;
+        let (mut n, mut sx, mut sy, mut w) = (0usize, 0.0, 0.0, 0.0f64);
+        let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+        while let Some(k) = stack.pop() {
+            let (i, j) = (k % nx, k / nx);
+            let (x, y) = (hf.x0 + i as f64 * hf.cell, hf.y0 + j as f64 * hf.cell);
+            n += 1;
+            sx += x;
+            sy += y;
+            w = w.max(worst[k]);
+            lo = [lo[0].min(x), lo[1].min(y)];
+            hi = [hi[0].max(x), hi[1].max(y)];
+            for dj in -1i64..=1 {
+                for di in -1i64..=1 {
+                    let (ii, jj) = (i as i64 + di, j as i64 + dj);
+                    if ii < 0 || jj < 0 || ii >= nx as i64 || jj >= ny as i64 {
+                        continue;
+                    }
+                    let q = jj as usize * nx + ii as usize;
+                    if !seen[q] && class[q] == c {
+                        seen[q] = true;
+                        stack.push(q);
+                    }
+                }
+            }
+        }
+        out.push(UnreachableRegion {
+            reason: if c == 2 { "too_deep" } else { "too_narrow" },
+            centroid_mm: [sx / n as f64, sy / n as f64],
+            min_mm: lo,
+            max_mm: hi,
+            area_mm2: n as f64 * hf.cell * hf.cell,
+            worst_mm: w,
+        });
+    }
+    out
+}
+
+/// The unreachable regions of one half of a height field.
+pub fn unreachable_regions(
+    hf: &HeightField,
+    cutter_diameter_mm: f64,
+    flute_length_mm: f64,
+) -> (f64, Vec<UnreachableRegion>) {
+    // The cutter is simulated half a cell smaller than it is, so the grid
+    // never reports a miss the real cutter would not have (a corner rounded
+    // to just over the cutter radius, as the casings' are, passes).
+    let left = rest_material(hf, 0.5 * cutter_diameter_mm - 0.5 * hf.cell);
+    let top = hf.height.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let depth: Vec<f64> = hf.height.iter().map(|h| top - h).collect();
+    let class: Vec<u8> = (0..left.len())
+        .map(|k| {
+            if depth[k] > flute_length_mm {
+                2
+            } else if left[k] > LEFT_TOLERANCE_MM {
+                1
+            } else {
+                0
+            }
+        })
+        .collect();
+    let worst: Vec<f64> = (0..left.len())
+        .map(|k| if class[k] == 2 { depth[k] } else { left[k] })
+        .collect();
+    let max_depth = depth.iter().copied().fold(0.0, f64::max);
+    (max_depth, cell_regions(hf, &class, &worst))
+}
+
+/// Checks both stage-1 mold halves of a part.
+pub fn check_machinability(
+    part: &Part,
+    cutter_diameter_mm: f64,
+    opts: &CheckOptions,
+) -> Vec<MachinabilityReport> {
+    // Work in a frame where the pull is +z.
+    let pull = part.parting.pull.normalize();
+    let rot = Rotation3::rotation_between(&pull, &Vector3::z())
+        .unwrap_or_else(|| Rotation3::from_axis_angle(&Vector3::x_axis(), std::f64::consts::PI));
+    let mesh = Mesh::new(
+        part.mesh
+            .vertices
+            .iter()
+            .map(|p| rot * p)
+            .collect::<Vec<Point3<f64>>>(),
+        part.mesh.triangles.clone(),
+    );
+    let margin = cutter_diameter_mm + 2.0 * opts.machining_grid_mm;
+    [MoldHalf::Top, MoldHalf::Bottom]
+        .into_iter()
+        .map(|half| {
+            let hf = mold_height_field(&mesh, part.parting.plane_mm, half, opts.machining_grid_mm, margin);
+            let (depth, mut regions) = unreachable_regions(&hf, cutter_diameter_mm, opts.cutter_flute_length_mm);
+            // Back to the part frame (identity for the usual +z pull).
+            let back = rot.inverse();
+            for r in &mut regions {
+                for v in [&mut r.centroid_mm, &mut r.min_mm, &mut r.max_mm] {
+                    let p = back * Point3::new(v[0], v[1], 0.0);
+                    *v = [p.x, p.y];
+                }
+            }
+            let area: f64 = regions.iter().map(|r| r.area_mm2).fold(0.0, |a, b| a + b);
+            let tag = match half {
+                MoldHalf::Top => "top",
+                MoldHalf::Bottom => "bottom",
+            };
+            let narrow: f64 = regions.iter().filter(|r| r.reason == "too_narrow").map(|r| r.area_mm2).sum();
+            let deep: f64 = area - narrow;
+            let detail = format!(
+                "{} regions: {narrow:.1} mm2 too narrow for the {cutter_diameter_mm} mm cutter, {deep:.1} mm2 deeper than its {} mm flutes (cavity {depth:.1} mm deep){}",
+                regions.len(),
+                opts.cutter_flute_length_mm,
+                regions
+                    .iter()
+                    .max_by(|a, b| a.area_mm2.total_cmp(&b.area_mm2))
+                    .map(|r| format!("; largest {:.1} mm2 {} at ({:.1}, {:.1}) mm", r.area_mm2, r.reason, r.centroid_mm[0], r.centroid_mm[1]))
+                    .unwrap_or_default()
+            );
+            MachinabilityReport {
+                part: part.kind,
+                half,
+                grid_mm: opts.machining_grid_mm,
+                cutter_diameter_mm,
+                flute_length_mm: opts.cutter_flute_length_mm,
+                cavity_depth_mm: depth,
+                unreachable_area_mm2: area,
+                regions,
+                result: CheckResult::new(format!("machinability_{}_{tag}", part.kind.file_stem()), area, 0.0, "mm2", Bound::AtMost, detail),
+            }
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::{cuboid, difference, rounded_box, Axis};
+
+    fn field(mesh: &Mesh, half: MoldHalf) -> HeightField {
+        mold_height_field(mesh, 0.0, half, 0.1, 4.0)
+    }
+
+    #[test]
+    fn sharp_cavity_corners_leave_the_cutter_radius_fillet() {
+        // A 30 x 20 x 2 mm plate with a 2 mm wide, 1 mm deep slot in its
+        // top. In the top mold half the plate is a box cavity with sharp
+        // corners and the slot a 2 mm rib of mold material the cutter goes
+        // round.
+        let plate = cuboid(Point3::new(0.0, 0.0, 0.0), Point3::new(30.0, 20.0, 2.0)).unwrap();
+        let pocket = cuboid(Point3::new(5.0, 5.0, 1.0), Point3::new(7.0, 15.0, 3.0)).unwrap();
+        let part = difference(&plate, &pocket).unwrap();
+        let hf = field(&part, MoldHalf::Top);
+        let (_, regions) = unreachable_regions(&hf, 3.175, 25.0);
+        for r in &regions {
+            let near = |v: f64, a: f64, b: f64| (v - a).abs() < 1.0 || (v - b).abs() < 1.0;
+            assert!(
+                near(r.centroid_mm[0], 0.0, 30.0) && near(r.centroid_mm[1], 0.0, 20.0),
+                "{r:?}"
+            );
+        }
+        // The cavity's four outer corners are sharp: each leaves
+        // (1 − π/4) R² of material in plan, R = 1.5875 mm.
+        let corner = (1.0 - std::f64::consts::FRAC_PI_4) * 1.5875f64.powi(2);
+        let narrow: Vec<_> = regions
+            .iter()
+            .filter(|r| r.reason == "too_narrow")
+            .collect();
+        assert_eq!(narrow.len(), 4, "{narrow:?}");
+        let total: f64 = narrow.iter().map(|r| r.area_mm2).sum();
+        assert!(
+            total > 3.0 * corner && total < 8.0 * corner,
+            "{total} vs 4 x {corner}"
+        );
+    }
+
+    #[test]
+    fn rounded_corners_and_wide_slots_are_reachable_and_narrow_slots_are_not() {
+        // A rounded block (corner radius above the cutter's) is reachable
+        // everywhere from both sides.
+        let r = 1.5875 + 0.1;
+        let block = rounded_box(
+            Point3::new(0.0, 0.0, -3.0),
+            Point3::new(30.0, 20.0, 3.0),
+            Axis::Z,
+            r,
+        )
+        .unwrap();
+        for half in [MoldHalf::Top, MoldHalf::Bottom] {
+            let (_, regions) = unreachable_regions(&field(&block, half), 3.175, 25.0);
+            assert!(regions.is_empty(), "{half:?}: {regions:?}");
+        }
+        // Two pockets with a 2 mm wall between them: in the top mold half
+        // the pockets are cores and the wall a 2 mm slot between them,
+        // narrower than the 3.175 mm cutter.
+        let plate = rounded_box(
+            Point3::new(0.0, 0.0, 0.0),
+            Point3::new(30.0, 20.0, 8.0),
+            Axis::Z,
+            r,
+        )
+        .unwrap();
+        let two_pockets = [
+            rounded_box(
+                Point3::new(4.0, 4.0, 2.0),
+                Point3::new(14.0, 16.0, 9.0),
+                Axis::Z,
+                r,
+            )
+            .unwrap(),
+            rounded_box(
+                Point3::new(16.0, 4.0, 2.0),
+                Point3::new(26.0, 16.0, 9.0),
+                Axis::Z,
+                r,
+            )
+            .unwrap(),
+        ];
+        let part = crate::geometry::difference_all(&plate, &two_pockets).unwrap();
+        let (_, regions) = unreachable_regions(&field(&part, MoldHalf::Top), 3.175, 25.0);
+        let narrow: f64 = regions
+            .iter()
+            .filter(|r| r.reason == "too_narrow")
+            .map(|r| r.area_mm2)
+            .sum();
+        // The 2 mm wall between the pockets, 12 mm long, minus the rounded ends.
+        assert!(
+            narrow > 2.0 * 8.0 && narrow < 2.0 * 12.5,
+            "{narrow}: {regions:?}"
+        );
+        assert!(
+            regions
+                .iter()
+                .all(|r| r.centroid_mm[0] > 14.0 && r.centroid_mm[0] < 16.0),
+            "{regions:?}"
+        );
+        // Deeper than the flutes: the same part with 3 mm flutes.
+        let (depth, deep) = unreachable_regions(&field(&part, MoldHalf::Top), 3.175, 3.0);
+        assert!(
+            depth > 5.9 && deep.iter().any(|r| r.reason == "too_deep"),
+            "{depth} {deep:?}"
+        );
+    }
+
+    #[test]
+    fn reference_halves() {
+        let (d, p) = crate::checks::test_support::reference();
+        for part in [&p.casing_1, &p.casing_2] {
+            for r in check_machinability(part, d.cutter_diameter_mm, &CheckOptions::default()) {
+                eprintln!(
+                    "{} depth {:.1}: {}",
+                    r.result.name, r.cavity_depth_mm, r.result.detail
+                );
+                assert!(r.cavity_depth_mm > 5.0);
+            }
+        }
+    }
+}

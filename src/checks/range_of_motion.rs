@@ -1,0 +1,483 @@
+//! Range of motion: how far each U-joint axis turns, each way, before two
+//! bodies touch.
+//!
+//! Pose convention (module frame, the cross held still): pitch θ turns
+//! casing 1 by θ about +y, yaw ψ turns casing 2 by ψ about +z, both right-
+//! handed. The push-rods follow the linkage at every pose: each rod runs
+//! from its lever point (on its half) to the horn ball-link centre that
+//! keeps the rod at its length, solved in 3-D for the combined corners. A
+//! rod is a capsule of its diameter between the two ball links, shortened
+//! by the ball radius at each end (the balls are part of the attachments).
+//!
+//! The sweep steps outward by [`CheckOptions::rom_step_deg`] with parry3d
+//! intersection tests between every pair of bodies whose relative pose
+//! changed, then bisects the first contact to
+//! [`CheckOptions::rom_tolerance_deg`]. A rod that cannot be placed (its
+//! linkage is past a toggle) blocks the motion too.
+
+use super::collision::{rod_body, trimesh_shape, Body, QueryCount};
+use super::linkage::LinkageMap;
+use super::{Bound, CheckError, CheckOptions, CheckResult};
+use crate::design::ResolvedDesign;
+use crate::parts::{Carrier, JointAxis, ModuleParts, PushRod};
+use nalgebra::{Isometry3, Vector3};
+use parry3d_f64::shape::SharedShape;
+use serde::Serialize;
+
+/// The joint range a rod's axis must reach either way, degrees: pitch
+/// drives the gait, so at least the gait angle; yaw the design's range.
+pub fn required_range_deg(design: &ResolvedDesign, opts: &CheckOptions, axis: JointAxis) -> f64 {
+    match axis {
+        JointAxis::Pitch => design.joint_range_deg.max(opts.gait_angle_deg),
+        JointAxis::Yaw => design.joint_range_deg,
+    }
+}
+
+/// What stopped a sweep.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum Contact {
+    /// Two bodies touch.
+    Bodies {
+        /// First body.
+        a: String,
+        /// Second body.
+        b: String,
+    },
+    /// A push-rod cannot be placed (past its toggle).
+    RodToggle {
+        /// The rod.
+        rod: String,
+    },
+}
+
+impl Contact {
+    fn describe(&self) -> String {
+        match self {
+            Contact::Bodies { a, b } => format!("{a} touches {b}"),
+            Contact::RodToggle { rod } => format!("{rod} cannot reach (linkage toggle)"),
+        }
+    }
+}
+
+/// The result of sweeping one direction.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Sweep {
+    /// Check name, e.g. `rom_pitch_positive`.
+    pub name: String,
+    /// Unit pose direction: (pitch, yaw) change per unit of the sweep parameter.
+    pub direction: [f64; 2],
+    /// Largest collision-free (pitch, yaw) reached, degrees.
+    pub limit_deg: [f64; 2],
+    /// Required (pitch, yaw) at the end of the sweep's requirement, degrees.
+    pub required_deg: [f64; 2],
+    /// What stops the motion at the limit; `None` when the sweep reached its maximum free.
+    pub first_contact: Option<Contact>,
+}
+
+/// The range-of-motion check's findings.
+#[derive(Debug, Clone, Serialize)]
+pub struct RangeOfMotion {
+    /// Pitch ±, yaw ±, then the four combined corners.
+    pub sweeps: Vec<Sweep>,
+    /// Achievable range per axis: [negative, positive] degrees.
+    pub pitch_range_deg: [f64; 2],
+    /// Yaw range, [negative, positive] degrees.
+    pub yaw_range_deg: [f64; 2],
+    /// Collision queries made by the sweeps.
+    pub collision_queries: u64,
+    /// Check results.
+    #[serde(skip)]
+    pub results: Vec<CheckResult>,
+}
+
+/// The colliding pairs among `bodies`, skipping pairs whose relative pose is
+/// the neutral one (`neutral[i]` is body i's neutral pose; checked free)
+/// unless one of them is `always[i]` (its shape changes with the pose).
+pub(crate) fn colliding_pair(
+    bodies: &[Body],
+    neutral: &[Isometry3<f64>],
+    always: &[bool],
+    q: &mut QueryCount,
+) -> Result<Option<(usize, usize)>, CheckError> {
+    for i in 0..bodies.len() {
+        for j in i + 1..bodies.len() {
+            if !always[i] && !always[j] {
+                let rel = bodies[i].iso.inverse() * bodies[j].iso;
+                let rel0 = neutral[i].inverse() * neutral[j];
+                let same = (rel.translation.vector - rel0.translation.vector).norm() < 1e-12
+                    && rel.rotation.angle_to(&rel0.rotation) < 1e-12;
+                if same {
+                    continue;
+                }
+            }
+            if q.intersects(&bodies[i], &bodies[j])? {
+                return Ok(Some((i, j)));
+            }
+        }
+    }
+    Ok(None)
+}
+
+/// Steps `blocked` from 0 to `max` by `step`, then bisects the first
+/// contact to `tol`. Returns the largest free parameter and what blocks
+/// just past it.
+pub(crate) fn first_contact(
+    mut blocked: impl FnMut(f64) -> Result<Option<Contact>, CheckError>,
+    step: f64,
+    tol: f64,
+    max: f64,
+) -> Result<(f64, Option<Contact>), CheckError> {
+    if let Some(c) = blocked(0.0)? {
+        return Ok((0.0, Some(c)));
+    }
+    let mut free = 0.0;
+    while free < max {
+        let next = (free + step).min(max);
+        if let Some(mut contact) = blocked(next)? {
+            let (mut a, mut b) = (free, next);
+            while b - a > tol {
+                let m = 0.5 * (a + b);
+                match blocked(m)? {
+                    Some(c) => {
+                        b = m;
+                        contact = c;
+                    }
+                    None => a = m,
+                }
+            }
+            return Ok((a, Some(contact)));
+        }
+        free = next;
+    }
+    Ok((max, None))
+}
+
+/// The module's bodies, built once; poses are applied per query.
+struct ModuleScene<'a> {
+    shapes: Vec<(String, SharedShape, Option<Carrier>)>,
+    rods: Vec<(&'a PushRod, LinkageMap, String)>,
+}
+
+fn carrier_iso(c: Option<Carrier>, pitch_deg: f64, yaw_deg: f64) -> Isometry3<f64> {
+    match c {
+        Some(Carrier::Casing1) => Isometry3::rotation(Vector3::y() * pitch_deg.to_radians()),
+        Some(Carrier::Casing2) => Isometry3::rotation(Vector3::z() * yaw_deg.to_radians()),
+        None => Isometry3::identity(),
+    }
+}
+
+impl<'a> ModuleScene<'a> {
+    fn new(parts: &'a ModuleParts) -> Result<Self, CheckError> {
+        let shapes = vec![
+            (
+                "casing_1".to_string(),
+                trimesh_shape("casing_1", &parts.casing_1.mesh)?,
+                Some(Carrier::Casing1),
+            ),
+            (
+                "casing_2".to_string(),
+                trimesh_shape("casing_2", &parts.casing_2.mesh)?,
+                Some(Carrier::Casing2),
+            ),
+            (
+                "ujoint_cross".to_string(),
+                trimesh_shape("ujoint_cross", &parts.cross.mesh)?,
+                None,
+            ),
+        ];
+        let rods = parts
+            .rods
+            .iter()
+            .map(|r| {
+                let name = match r.axis {
+                    JointAxis::Pitch => "push_rod_pitch",
+                    JointAxis::Yaw => "push_rod_yaw",
+                };
+                (r, LinkageMap::from_rod(r), name.to_string())
+            })
+            .collect();
+        Ok(ModuleScene { shapes, rods })
+    }
+
+    /// The bodies at a pose, or the rod that cannot be placed.
+    fn bodies(&self, pitch_deg: f64, yaw_deg: f64) -> Result<Vec<Body>, Contact> {
+        let mut out: Vec<Body> = self
+            .shapes
+            .iter()
+            .map(|(n, s, c)| Body {
+                name: n.clone(),
+                shape: s.clone(),
+                iso: carrier_iso(*c, pitch_deg, yaw_deg),
+            })
+            .collect();
+        for (rod, map, name) in &self.rods {
+            let servo = carrier_iso(Some(rod.servo_carrier), pitch_deg, yaw_deg);
+            let lever =
+                carrier_iso(Some(rod.lever_carrier), pitch_deg, yaw_deg) * rod.lever_point_mm;
+            let c = servo * rod.shaft_center_mm;
+            let a = servo.rotation * rod.shaft_axis.normalize();
+            let u = servo.rotation * rod.horn_neutral_dir.normalize();
+            let horn = map
+                .horn_point_in_frame(&c, &a, &u, &lever)
+                .ok_or_else(|| Contact::RodToggle { rod: name.clone() })?;
+            let along = (lever - horn).normalize() * rod.ball_radius_mm;
+            out.push(rod_body(
+                name,
+                horn + along,
+                lever - along,
+                0.5 * rod.rod_diameter_mm,
+            ));
+        }
+        Ok(out)
+    }
+
+    fn always(&self) -> Vec<bool> {
+        self.shapes
+            .iter()
+            .map(|_| false)
+            .chain(self.rods.iter().map(|_| true))
+            .collect()
+    }
+
+    fn blocked(
+        &self,
+        pitch_deg: f64,
+        yaw_deg: f64,
+        neutral: &[Isometry3<f64>],
+        q: &mut QueryCount,
+    ) -> Result<Option<Contact>, CheckError> {
+        let bodies = match self.bodies(pitch_deg, yaw_deg) {
+            Ok(b) => b,
+            Err(c) => return Ok(Some(c)),
+        };
+        Ok(
+            colliding_pair(&bodies, neutral, &self.always(), q)?.map(|(i, j)| Contact::Bodies {
+                a: bodies[i].name.clone(),
+                b: bodies[j].name.clone(),
+            }),
+        )
+    }
+}
+
+/// Sweeps both axes both ways and the four corners of the required range.
+pub fn check_range_of_motion(
+    design: &ResolvedDesign,
+    parts: &ModuleParts,
+    opts: &CheckOptions,
+) -> Result<RangeOfMotion, CheckError> {
+    let scene = ModuleScene::new(parts)?;
+    let neutral: Vec<Isometry3<f64>> = match scene.bodies(0.0, 0.0) {
+        Ok(b) => b.iter().map(|b| b.iso).collect(),
+        Err(_) => vec![Isometry3::identity(); scene.shapes.len() + scene.rods.len()],
+    };
+    let req_p = required_range_deg(design, opts, JointAxis::Pitch);
+    let req_y = required_range_deg(design, opts, JointAxis::Yaw);
+    let mut q = QueryCount::default();
+    let mut sweeps = Vec::new();
+    let mut results = Vec::new();
+    let axes: [(&str, [f64; 2], f64); 4] = [
+        ("rom_pitch_positive", [1.0, 0.0], req_p),
+        ("rom_pitch_negative", [-1.0, 0.0], req_p),
+        ("rom_yaw_positive", [0.0, 1.0], req_y),
+        ("rom_yaw_negative", [0.0, -1.0], req_y),
+    ];
+    for (name, dir, req) in axes {
+        let (t, contact) = first_contact(
+            |t| scene.blocked(dir[0] * t, dir[1] * t, &neutral, &mut q),
+            opts.rom_step_deg,
+            opts.rom_tolerance_deg,
+            opts.rom_sweep_max_deg,
+        )?;
+        let detail = match &contact {
+            Some(c) => format!("free to {t:.2} deg; first contact: {}", c.describe()),
+            None => format!("free over the whole sweep to {t:.2} deg"),
+        };
+        results.push(CheckResult::new(
+            name,
+            t,
+            req,
+            "deg",
+            Bound::AtLeast,
+            detail,
+        ));
+        sweeps.push(Sweep {
+            name: name.into(),
+            direction: dir,
+            limit_deg: [dir[0] * t, dir[1] * t],
+            required_deg: [dir[0] * req, dir[1] * req],
+            first_contact: contact,
+        });
+    }
+    // Corners: along the ray from neutral to (±req_p, ±req_y), parameter k in
+    // percent of the way to the corner.
+    let req_max = req_p.max(req_y).max(1e-9);
+    for (sp, sy, tag) in [
+        (1.0, 1.0, "pp"),
+        (1.0, -1.0, "pn"),
+        (-1.0, 1.0, "np"),
+        (-1.0, -1.0, "nn"),
+    ] {
+        let name = format!("rom_corner_{tag}");
+        let dir = [sp * req_p / 100.0, sy * req_y / 100.0];
+        let (k, contact) = first_contact(
+            |k| scene.blocked(dir[0] * k, dir[1] * k, &neutral, &mut q),
+            100.0 * opts.rom_step_deg / req_max,
+            100.0 * opts.rom_tolerance_deg / req_max,
+            100.0 * opts.rom_sweep_max_deg / req_max,
+        )?;
+        let at = [dir[0] * k, dir[1] * k];
+        let detail = match &contact {
+            Some(c) => format!(
+                "free to pitch {:.2}, yaw {:.2} deg ({k:.1}% of the corner); first contact: {}",
+                at[0],
+                at[1],
+                c.describe()
+            ),
+            None => format!("free to pitch {:.2}, yaw {:.2} deg", at[0], at[1]),
+        };
+        results.push(CheckResult::new(
+            name.clone(),
+            k,
+            100.0,
+            "%",
+            Bound::AtLeast,
+            detail,
+        ));
+        sweeps.push(Sweep {
+            name,
+            direction: [sp, sy],
+            limit_deg: at,
+            required_deg: [sp * req_p, sy * req_y],
+            first_contact: contact,
+        });
+    }
+    Ok(RangeOfMotion {
+        pitch_range_deg: [sweeps[1].limit_deg[0], sweeps[0].limit_deg[0]],
+        yaw_range_deg: [sweeps[3].limit_deg[1], sweeps[2].limit_deg[1]],
+        sweeps,
+        collision_queries: q.0,
+        results,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::checks::test_support;
+    use crate::geometry::{cuboid, union_all};
+    use nalgebra::Point3;
+
+    #[test]
+    fn bar_in_a_yoke_stops_at_the_closed_form_angle() {
+        // A bar x in [0, a], z in [-h, h] pivots about y between the yoke's
+        // two arms; the yoke's base top face is at z = -c. Turning tip-down
+        // by θ, the bar's lower tip corner (a, -h) sits at
+        // z = -(a sin θ + h cos θ), so it meets the base when
+        // a sin θ + h cos θ = c: θ = asin(c / √(a²+h²)) − atan(h / a).
+        let (a, h, c, w) = (30.0, 2.0, 6.0, 3.0);
+        let bar = cuboid(Point3::new(0.0, -w, -h), Point3::new(a, w, h)).unwrap();
+        let yoke = union_all(&[
+            cuboid(
+                Point3::new(-5.0, -w - 3.0, -c - 4.0),
+                Point3::new(a + 10.0, w + 3.0, -c),
+            )
+            .unwrap(),
+            cuboid(
+                Point3::new(-5.0, -w - 3.0, -c - 1.0),
+                Point3::new(5.0, -w - 0.5, 5.0),
+            )
+            .unwrap(),
+            cuboid(
+                Point3::new(-5.0, w + 0.5, -c - 1.0),
+                Point3::new(5.0, w + 3.0, 5.0),
+            )
+            .unwrap(),
+        ])
+        .unwrap();
+        let bodies0 = vec![
+            Body {
+                name: "bar".into(),
+                shape: trimesh_shape("bar", &bar).unwrap(),
+                iso: Isometry3::identity(),
+            },
+            Body {
+                name: "yoke".into(),
+                shape: trimesh_shape("yoke", &yoke).unwrap(),
+                iso: Isometry3::identity(),
+            },
+        ];
+        let neutral = vec![Isometry3::identity(); 2];
+        let mut q = QueryCount::default();
+        // Tip down is a rotation about -y (right-handed about +y lifts x > 0 down? no: it lowers z for x > 0).
+        let (t, contact) = first_contact(
+            |deg| {
+                let mut b = bodies0.clone();
+                b[0].iso = Isometry3::rotation(Vector3::y() * deg.to_radians());
+                Ok(
+                    colliding_pair(&b, &neutral, &[false, false], &mut q)?.map(|(i, j)| {
+                        Contact::Bodies {
+                            a: b[i].name.clone(),
+                            b: b[j].name.clone(),
+                        }
+                    }),
+                )
+            },
+            0.5,
+            0.01,
+            90.0,
+        )
+        .unwrap();
+        let closed = ((c / (a * a + h * h).sqrt()).asin() - (h / a).atan()).to_degrees();
+        assert!((t - closed).abs() <= 0.011, "{t} vs {closed}");
+        assert_eq!(
+            contact,
+            Some(Contact::Bodies {
+                a: "bar".into(),
+                b: "yoke".into()
+            })
+        );
+        assert!(q.0 > 10);
+    }
+
+    #[test]
+    fn reference_reaches_the_gait_angle_both_ways_on_pitch() {
+        let (d, p) = test_support::reference();
+        let r = check_range_of_motion(&d, &p, &CheckOptions::default()).unwrap();
+        for s in &r.results {
+            eprintln!("{} {:.2} {}", s.name, s.value, s.detail);
+        }
+        assert!(
+            r.pitch_range_deg[1] >= 45.0 && r.pitch_range_deg[0] <= -45.0,
+            "{:?}",
+            r.pitch_range_deg
+        );
+        assert!(r.collision_queries > 100);
+        // Every limit below the sweep maximum names what touches.
+        for s in &r.sweeps {
+            if s.limit_deg[0].abs().max(s.limit_deg[1].abs()) < 89.99 {
+                assert!(s.first_contact.is_some(), "{}", s.name);
+            }
+        }
+    }
+
+    #[test]
+    fn casings_too_close_to_the_joint_fail_the_pitch_range() {
+        // A design laid out for 20° of joint range (its casings sit close
+        // to the joint) checked against the 45° gait angle.
+        let (d, p) = test_support::design_with(crate::design::DesignInput {
+            joint_range_deg: Some(20.0),
+            ..Default::default()
+        });
+        let r = check_range_of_motion(&d, &p, &CheckOptions::default()).unwrap();
+        let pos = r
+            .results
+            .iter()
+            .find(|c| c.name == "rom_pitch_positive")
+            .unwrap();
+        assert!(!pos.pass, "{pos:?}");
+        assert_eq!(pos.limit, 45.0);
+        assert!(pos.value < 45.0 && pos.value > 20.0, "{pos:?}");
+        assert!(pos.detail.contains("touches"), "{pos:?}");
+    }
+}
