@@ -16,9 +16,10 @@
 //! troughs), too deep when it lies more than the cutter's flute length
 //! below the highest point of the half.
 //!
-//! The grid (default 0.2 mm) sets the resolution: the cutter is simulated
-//! half a cell under its radius, so a slot or corner within a cell of the
-//! cutter size passes; wall thickness against the cutter is checked
+//! The grid (default 0.2 mm) sets the resolution: the cutter is fitted one
+//! cell under its radius and cuts one cell over it, so the grid errs
+//! towards reachable (a slot or corner within a cell or two of the cutter
+//! size passes; a sharp corner's sliver is found smaller than it is); wall thickness against the cutter is checked
 //! exactly by [`super::walls`].
 
 use super::{Bound, CheckOptions, CheckResult};
@@ -127,27 +128,45 @@ pub fn mold_height_field(
     }
 }
 
-/// Per cell: material the better of a flat and a ball end mill of radius
-/// `r` leaves, mm.
-pub fn rest_material(hf: &HeightField, r: f64) -> Vec<f64> {
-    let k = (r / hf.cell).floor() as i64;
-    let mut offsets: Vec<(i64, i64, f64)> = Vec::new();
-    for dj in -k..=k {
-        for di in -k..=k {
-            let d2 = ((di * di + dj * dj) as f64) * hf.cell * hf.cell;
-            if d2 <= r * r {
-                offsets.push((di, dj, (r * r - d2).sqrt()));
+/// Per cell: material the better of a flat and a ball end mill leaves,
+/// mm. Tool positions are tested with radius `r_fit` (the tool fits where
+/// no material within `r_fit` is above it) and cut with radius `r_cover`;
+/// `r_fit < r_cover` makes the grid err towards reachable.
+pub fn rest_material(hf: &HeightField, r_fit: f64, r_cover: f64) -> Vec<f64> {
+    let disc = |r: f64| {
+        let k = (r / hf.cell).floor() as i64;
+        let mut offsets: Vec<(i64, i64, f64)> = Vec::new();
+        for dj in -k..=k {
+            for di in -k..=k {
+                let d2 = ((di * di + dj * dj) as f64) * hf.cell * hf.cell;
+                if d2 <= r * r {
+                    offsets.push((di, dj, (r * r - d2).sqrt()));
+                }
             }
         }
-    }
+        (k, offsets)
+    };
+    let (k_fit, fit) = disc(r_fit);
+    let (k_cover, cover) = disc(r_cover);
+    let r = r_fit;
     let (nx, ny) = (hf.nx as i64, hf.ny as i64);
     let g = &hf.height;
     let mut flat_t = vec![f64::NEG_INFINITY; g.len()];
     let mut ball_c = vec![f64::NEG_INFINITY; g.len()];
+    // Where the material is level over a square window, the tools rest on
+    // it and leave nothing: skip the disc loops there (most of a mold).
+    let level_k = level_over_square(hf, k_fit as usize);
+    let level_2k = level_over_square(hf, (k_fit + k_cover) as usize);
     for j in 0..ny {
         for i in 0..nx {
+            let idx = (j * nx + i) as usize;
+            if level_k[idx] {
+                flat_t[idx] = g[idx];
+                ball_c[idx] = g[idx] + r;
+                continue;
+            }
             let (mut f, mut b) = (f64::NEG_INFINITY, f64::NEG_INFINITY);
-            for &(di, dj, bump) in &offsets {
+            for &(di, dj, bump) in &fit {
                 let (ii, jj) = (i + di, j + dj);
                 if ii < 0 || jj < 0 || ii >= nx || jj >= ny {
                     continue;
@@ -163,8 +182,11 @@ pub fn rest_material(hf: &HeightField, r: f64) -> Vec<f64> {
     let mut left = vec![0.0; g.len()];
     for j in 0..ny {
         for i in 0..nx {
+            if level_2k[(j * nx + i) as usize] {
+                continue;
+            }
             let (mut f, mut b) = (f64::INFINITY, f64::INFINITY);
-            for &(di, dj, bump) in &offsets {
+            for &(di, dj, bump) in &cover {
                 let (ii, jj) = (i + di, j + dj);
                 if ii < 0 || jj < 0 || ii >= nx || jj >= ny {
                     continue;
@@ -178,6 +200,37 @@ pub fn rest_material(hf: &HeightField, r: f64) -> Vec<f64> {
         }
     }
     left
+}
+
+/// Per cell: true when every cell within `k` cells along x and y (the
+/// square window, clipped at the grid edge) has the same height.
+fn level_over_square(hf: &HeightField, k: usize) -> Vec<bool> {
+    let (nx, ny) = (hf.nx, hf.ny);
+    let g = &hf.height;
+    // Row pass then column pass of the window's max and min.
+    let mut row_max = vec![0.0; g.len()];
+    let mut row_min = vec![0.0; g.len()];
+    for j in 0..ny {
+        for i in 0..nx {
+            let (lo, hi) = (i.saturating_sub(k), (i + k).min(nx - 1));
+            let row = &g[j * nx + lo..=j * nx + hi];
+            row_max[j * nx + i] = row.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+            row_min[j * nx + i] = row.iter().copied().fold(f64::INFINITY, f64::min);
+        }
+    }
+    let mut out = vec![false; g.len()];
+    for j in 0..ny {
+        let (lo, hi) = (j.saturating_sub(k), (j + k).min(ny - 1));
+        for i in 0..nx {
+            let (mut mx, mut mn) = (f64::NEG_INFINITY, f64::INFINITY);
+            for jj in lo..=hi {
+                mx = mx.max(row_max[jj * nx + i]);
+                mn = mn.min(row_min[jj * nx + i]);
+            }
+            out[j * nx + i] = mx == mn;
+        }
+    }
+    out
 }
 
 /// A connected set of cells the cutter cannot reach.
@@ -277,10 +330,14 @@ pub fn unreachable_regions(
     cutter_diameter_mm: f64,
     flute_length_mm: f64,
 ) -> (f64, Vec<UnreachableRegion>) {
-    // The cutter is simulated half a cell smaller than it is, so the grid
-    // never reports a miss the real cutter would not have (a corner rounded
-    // to just over the cutter radius, as the casings' are, passes).
-    let left = rest_material(hf, 0.5 * cutter_diameter_mm - 0.5 * hf.cell);
+    // Tool centres snap to cell centres, up to 0.71 cell off the ideal
+    // one, so the tool is fitted one cell under its radius and cuts one cell
+    // over it: the grid never reports a miss the real cutter would not have
+    // (a corner rounded to just over the cutter radius, as the casings'
+    // are, passes), at the price of finding sharp corners' slivers smaller
+    // than they are.
+    let r = 0.5 * cutter_diameter_mm;
+    let left = rest_material(hf, r - hf.cell, r + hf.cell);
     let top = hf.height.iter().copied().fold(f64::NEG_INFINITY, f64::max);
     let depth: Vec<f64> = hf.height.iter().map(|h| top - h).collect();
     let class: Vec<u8> = (0..left.len())
@@ -401,8 +458,10 @@ mod tests {
             .collect();
         assert_eq!(narrow.len(), 4, "{narrow:?}");
         let total: f64 = narrow.iter().map(|r| r.area_mm2).sum();
+        // Found at each corner, and (the grid errs towards reachable) no
+        // larger than the true sliver.
         assert!(
-            total > 3.0 * corner && total < 8.0 * corner,
+            total > 0.0 && total <= 4.0 * corner,
             "{total} vs 4 x {corner}"
         );
     }

@@ -120,9 +120,10 @@ pub struct CheckOptions {
     /// instead of turning the joint (textbooks ask 40° for fast machines;
     /// a slow servo-driven joint tolerates less).
     pub min_transmission_angle_deg: f64,
-    /// Coarse step of the range-of-motion sweep, degrees (0.5° moves the
-    /// casing tip at 65 mm by 0.57 mm, less than a 3.2 mm wall or a 1.6 mm
-    /// rod, so no contact is stepped over).
+    /// Coarse step of the range-of-motion sweep, degrees. 1° moves the
+    /// casing tip at 65 mm by 1.1 mm, less than a 3.2 mm wall or a 3 mm
+    /// pin, and the casing near a rod's lever end (radius under 25 mm) by
+    /// 0.44 mm, less than the 1.6 mm rod: no contact is stepped over.
     pub rom_step_deg: f64,
     /// Bisection tolerance of the first contact, degrees.
     pub rom_tolerance_deg: f64,
@@ -139,7 +140,7 @@ impl Default for CheckOptions {
             gait_angle_deg: 45.0,
             cutter_flute_length_mm: 25.4,
             min_transmission_angle_deg: 20.0,
-            rom_step_deg: 0.5,
+            rom_step_deg: 1.0,
             rom_tolerance_deg: 0.01,
             rom_sweep_max_deg: 90.0,
             machining_grid_mm: 0.2,

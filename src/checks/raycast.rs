@@ -1,10 +1,12 @@
-//! Ray casting against our own [`Mesh`] with every hit (not only the
-//! first), so a check can skip triangles it must ignore (drilled holes) and
-//! count crossings for point-in-solid tests. Brute force over the triangles:
-//! the parts have a few thousand, and the checks cast a few thousand rays.
+//! Ray casting against our own [`Mesh`] that can skip triangles a check
+//! must ignore (drilled holes), and point-in-solid tests by counting
+//! crossings. First hits go through parry3d's BVH (re-cast past a skipped
+//! triangle); the crossing count is brute force (a handful of calls).
 
 use crate::geometry::Mesh;
 use nalgebra::{Point3, Vector3};
+use parry3d_f64::query::{Ray, RayCast};
+use parry3d_f64::shape::{FeatureId, TriMesh};
 
 /// A mesh's triangles prepared for ray tests, mm.
 #[derive(Debug, Clone)]
@@ -18,6 +20,8 @@ pub(crate) struct TriangleSoup {
     pub area: Vec<f64>,
     /// Centroid of each triangle, mm.
     pub centroid: Vec<Point3<f64>>,
+    /// The same triangles in a BVH for first-hit queries.
+    bvh: Option<TriMesh>,
 }
 
 /// Determinant below which a ray counts as parallel to a triangle.
@@ -34,6 +38,7 @@ impl TriangleSoup {
             normal: Vec::with_capacity(n),
             area: Vec::with_capacity(n),
             centroid: Vec::with_capacity(n),
+            bvh: mesh.to_trimesh(),
         };
         for [a, b, c] in mesh.triangles_points() {
             let (e1, e2) = (b - a, c - a);
@@ -104,6 +109,36 @@ impl TriangleSoup {
         min_s: f64,
         keep: impl Fn(usize) -> bool,
     ) -> Option<(f64, usize)> {
+        let Some(bvh) = &self.bvh else {
+            return self.first_hit_brute(origin, dir, min_s, keep);
+        };
+        let (n, len) = (self.len(), dir.norm());
+        let mut start = min_s;
+        loop {
+            let ray = Ray::new(origin + dir * start, *dir);
+            let hit = bvh.cast_local_ray_and_get_normal(&ray, f64::MAX, false)?;
+            let s = start + hit.time_of_impact;
+            let FeatureId::Face(f) = hit.feature else {
+                return None;
+            };
+            // Back-face hits are numbered past the last triangle.
+            let t = (f as usize) % n.max(1);
+            if s > min_s && keep(t) {
+                return Some((s, t));
+            }
+            // Step past the skipped triangle (1 nm along the ray).
+            start = s + 1e-6 / len.max(1e-300);
+        }
+    }
+
+    /// [`Self::first_hit`] by testing every triangle.
+    pub fn first_hit_brute(
+        &self,
+        origin: &Point3<f64>,
+        dir: &Vector3<f64>,
+        min_s: f64,
+        keep: impl Fn(usize) -> bool,
+    ) -> Option<(f64, usize)> {
         let mut best: Option<(f64, usize)> = None;
         for t in 0..self.len() {
             if let Some(s) = self.hit(t, origin, dir, min_s) {
@@ -143,5 +178,21 @@ mod tests {
         assert!(s.normal[t].z < -0.99);
         assert!(s.contains(&Point3::new(1.0, 1.5, 2.0)));
         assert!(!s.contains(&Point3::new(3.0, 1.5, 2.0)));
+        // BVH and brute force agree, also when skipping the nearest face.
+        let (o, d) = (
+            Point3::new(1.0, 1.2, 2.0),
+            Vector3::new(0.3, 1.0, 0.1).normalize(),
+        );
+        let skip = |t: usize| s.normal[t].y < 0.99;
+        let (a, b) = (
+            s.first_hit(&o, &d, 0.0, |_| true).unwrap(),
+            s.first_hit_brute(&o, &d, 0.0, |_| true).unwrap(),
+        );
+        assert!((a.0 - b.0).abs() < 1e-9 && a.1 == b.1, "{a:?} {b:?}");
+        assert_eq!(
+            s.first_hit(&o, &d, 0.0, skip).map(|h| h.1),
+            s.first_hit_brute(&o, &d, 0.0, skip).map(|h| h.1)
+        );
+        assert!(s.first_hit(&o, &d, 0.0, |_| false).is_none());
     }
 }
