@@ -220,13 +220,16 @@ impl LinkageMap {
         self.state(joint_deg).map(|s| s.transmission_angle_deg)
     }
 
-    /// Largest joint angle, degrees, reachable from neutral toward `sign`
-    /// (±1) with the servo within its travel and the rod solvable, up to
-    /// `max_deg`; bisected to 0.001°.
+    /// Largest joint angle, degrees, the servo can drive the joint to from
+    /// neutral toward `sign` (±1): the rod solvable, the servo within its
+    /// travel and the ratio keeping its neutral sign (past a dead point the
+    /// servo would have to turn back), up to `max_deg`; bisected to 0.001°.
     pub fn joint_limit_deg(&self, sign: f64, max_deg: f64) -> f64 {
+        let neutral = self.ratio(0.0).map_or(1.0, f64::signum);
         let ok = |t: f64| {
-            self.servo_angle_deg(sign * t)
-                .is_some_and(|p| p.abs() <= self.servo_travel_deg)
+            self.state(sign * t).is_some_and(|s| {
+                s.servo_deg.abs() <= self.servo_travel_deg && s.ratio.signum() == neutral
+            })
         };
         let mut lo = 0.0;
         let step = CURVE_STEP_DEG;
@@ -541,6 +544,54 @@ mod tests {
             &CheckOptions::default(),
         );
         assert!(ok.results.iter().all(|c| c.pass), "{:?}", ok.results);
+    }
+
+    #[test]
+    fn reference_linkages_report_what_the_layout_gives() {
+        // Numbers pinned from the reference layout (issue 4 report): the
+        // pitch rod needs 50.1° of servo at +45° and passes through the
+        // pitch axis (dead point) near -41.8°; the yaw rod, 20.7 mm off the
+        // yaw axis on an 8.9 mm horn, runs at a ratio over 2.3 and toggles
+        // near 24.5°.
+        let (d, p) = crate::checks::test_support::reference();
+        let opts = CheckOptions::default();
+        let pitch = check_linkage(&p.rods[0], 45.0, &opts);
+        assert_eq!(pitch.map.axis, JointAxis::Pitch);
+        let travel = &pitch.results[0];
+        assert!(
+            !travel.pass && (travel.value - 50.12).abs() < 0.05,
+            "{travel:?}"
+        );
+        assert_eq!(travel.limit, d.servo.travel_deg);
+        // At neutral the rod is horizontal and the horn vertical: the ratio is
+        // the rod height above the pitch axis over the horn radius.
+        let r0 = p.rods[0].lever_point_mm.z / p.rods[0].horn_radius_mm;
+        assert!((pitch.map.ratio(0.0).unwrap() - r0).abs() < 1e-9);
+        let dead = pitch
+            .singular_points
+            .iter()
+            .find(|s| s.kind == "dead_point")
+            .unwrap();
+        assert!((dead.joint_deg + 41.75).abs() < 0.3, "{dead:?}");
+        assert!(
+            pitch.covered_range_deg[0] > -42.0 && pitch.covered_range_deg[1] < 39.0,
+            "{:?}",
+            pitch.covered_range_deg
+        );
+        let yaw = check_linkage(&p.rods[1], 45.0, &opts);
+        assert!(!yaw.results[0].pass && yaw.results[0].value.is_nan());
+        assert!(yaw.ratio_range[0] > 2.2, "{:?}", yaw.ratio_range);
+        assert!(yaw
+            .singular_points
+            .iter()
+            .any(|s| s.kind == "toggle" && (s.joint_deg - 24.5).abs() < 0.6));
+        // Over a range the pitch servo covers, without the dead point, pitch passes travel and toggles.
+        let small = check_linkage(&p.rods[0], 30.0, &opts);
+        assert!(
+            small.results[0].pass && small.results[2].pass,
+            "{:?}",
+            small.results
+        );
     }
 
     #[test]

@@ -211,6 +211,15 @@ impl CheckReport {
     pub fn failed(&self) -> impl Iterator<Item = &CheckResult> {
         self.checks.iter().filter(|c| !c.pass)
     }
+
+    /// The linkage map of a joint axis (servo angle and torque ratio as
+    /// functions of the joint angle), for the gait stage.
+    pub fn linkage_map(&self, axis: crate::parts::JointAxis) -> Option<&linkage::LinkageMap> {
+        self.linkages
+            .iter()
+            .map(|l| &l.map)
+            .find(|m| m.axis == axis)
+    }
 }
 
 /// Runs every check on a built module.
@@ -315,6 +324,8 @@ mod tests {
         let (d, p) = test_support::reference();
         let r = run_all(&d, &p, &CheckOptions::default()).unwrap();
         let json = serde_json::to_string(&r).unwrap();
+        let pitch = r.linkage_map(crate::parts::JointAxis::Pitch).unwrap();
+        assert!(pitch.servo_angle_deg(10.0).unwrap() > 0.0 && pitch.ratio(10.0).unwrap() > 0.0);
         for name in [
             "rom_pitch_positive",
             "linkage_pitch_servo_travel",
