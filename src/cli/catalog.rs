@@ -33,8 +33,12 @@ pub enum CatalogAction {
 }
 
 fn kinds(cat: &Catalog) -> Result<Vec<(&'static str, Vec<Value>)>, CliError> {
-    fn values<T: serde::Serialize>(m: &std::collections::BTreeMap<String, T>) -> Result<Vec<Value>, CliError> {
-        m.values().map(|v| serde_json::to_value(v).map_err(|e| CliError::Failed(e.to_string()))).collect()
+    fn values<T: serde::Serialize>(
+        m: &std::collections::BTreeMap<String, T>,
+    ) -> Result<Vec<Value>, CliError> {
+        m.values()
+            .map(|v| serde_json::to_value(v).map_err(|e| CliError::Failed(e.to_string())))
+            .collect()
     }
     Ok(vec![
         ("servos", values(&cat.servos)?),
@@ -50,8 +54,15 @@ fn trust(v: &Value) -> String {
     if v.get("estimate").and_then(Value::as_bool) == Some(true) {
         "estimate".to_string()
     } else {
-        let n = v.get("estimated").and_then(Value::as_array).map_or(0, Vec::len);
-        if n == 0 { "sourced".to_string() } else { format!("sourced, {n} fields estimated") }
+        let n = v
+            .get("estimated")
+            .and_then(Value::as_array)
+            .map_or(0, Vec::len);
+        if n == 0 {
+            "sourced".to_string()
+        } else {
+            format!("sourced, {n} fields estimated")
+        }
     }
 }
 
@@ -82,18 +93,28 @@ pub fn run(args: CatalogArgs) -> Result<(), CliError> {
             Ok(())
         }
         CatalogAction::Show { name } => {
-            let found = kinds
-                .iter()
-                .find_map(|(kind, entries)| entries.iter().find(|e| e["name"] == name.as_str()).map(|e| (*kind, e)));
+            let found = kinds.iter().find_map(|(kind, entries)| {
+                entries
+                    .iter()
+                    .find(|e| e["name"] == name.as_str())
+                    .map(|e| (*kind, e))
+            });
             let Some((kind, entry)) = found else {
-                let known: Vec<&str> = kinds.iter().flat_map(|(_, es)| es.iter().filter_map(|e| e["name"].as_str())).collect();
-                return Err(CliError::Input(format!("name: unknown catalog entry '{name}'; known: {}", known.join(", "))));
+                let known: Vec<&str> = kinds
+                    .iter()
+                    .flat_map(|(_, es)| es.iter().filter_map(|e| e["name"].as_str()))
+                    .collect();
+                return Err(CliError::Input(format!(
+                    "name: unknown catalog entry '{name}'; known: {}",
+                    known.join(", ")
+                )));
             };
             if args.json {
                 return print_json(&json!({ "kind": kind, "entry": entry }));
             }
             println!("{kind} {name}");
-            let text = toml::to_string_pretty(entry).map_err(|e| CliError::Failed(e.to_string()))?;
+            let text =
+                toml::to_string_pretty(entry).map_err(|e| CliError::Failed(e.to_string()))?;
             print!("{text}");
             Ok(())
         }

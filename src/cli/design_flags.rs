@@ -78,8 +78,10 @@ impl DesignFlags {
         let mut input = DesignInput::default();
         if let Some(path) = &self.design {
             let shown = path.display().to_string();
-            let text = std::fs::read_to_string(path)
-                .map_err(|e| DesignError::File { path: shown.clone(), reason: e.to_string() })?;
+            let text = std::fs::read_to_string(path).map_err(|e| DesignError::File {
+                path: shown.clone(),
+                reason: e.to_string(),
+            })?;
             input = DesignInput::from_toml(&text, &shown)?;
         }
         let input = input.overridden_by(&self.as_input());

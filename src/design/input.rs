@@ -95,9 +95,21 @@ impl DesignInput {
             ($($f:ident),*) => { DesignInput { $($f: over.$f.clone().or(self.$f)),* } };
         }
         pick!(
-            servo, battery, board, switch, material, tooling_material, modules,
-            component_clearance_mm, wall_mm, cutter_diameter_mm, joint_gap_mm,
-            pin_diameter_mm, bore_clearance_mm, joint_range_deg, max_width_mm
+            servo,
+            battery,
+            board,
+            switch,
+            material,
+            tooling_material,
+            modules,
+            component_clearance_mm,
+            wall_mm,
+            cutter_diameter_mm,
+            joint_gap_mm,
+            pin_diameter_mm,
+            bore_clearance_mm,
+            joint_range_deg,
+            max_width_mm
         )
     }
 }

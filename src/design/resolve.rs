@@ -61,7 +61,11 @@ fn in_range(field: &str, v: f64, lo: f64, hi: f64, unit: &str) -> Result<f64, De
     if v.is_finite() && v > lo && v <= hi {
         Ok(v)
     } else {
-        Err(DesignError::bad(field, v, format!("allowed: more than {lo} and at most {hi} {unit}")))
+        Err(DesignError::bad(
+            field,
+            v,
+            format!("allowed: more than {lo} and at most {hi} {unit}"),
+        ))
     }
 }
 
@@ -70,13 +74,42 @@ fn in_range(field: &str, v: f64, lo: f64, hi: f64, unit: &str) -> Result<f64, De
 pub fn resolve(input: &DesignInput, catalog: &Catalog) -> Result<ResolvedDesign, DesignError> {
     let r = &REFERENCE;
     let name = |v: &Option<String>, d: &str| v.clone().unwrap_or_else(|| d.to_string());
-    let servo = lookup(&catalog.servos, "servo", "servo", &name(&input.servo, r.servo))?;
-    let battery = lookup(&catalog.batteries, "battery", "battery", &name(&input.battery, r.battery))?;
-    let board = lookup(&catalog.boards, "board", "board", &name(&input.board, r.board))?;
-    let switch = lookup(&catalog.switches, "switch", "switch", &name(&input.switch, r.switch))?;
-    let material = lookup(&catalog.materials, "material", "material", &name(&input.material, r.material))?;
+    let servo = lookup(
+        &catalog.servos,
+        "servo",
+        "servo",
+        &name(&input.servo, r.servo),
+    )?;
+    let battery = lookup(
+        &catalog.batteries,
+        "battery",
+        "battery",
+        &name(&input.battery, r.battery),
+    )?;
+    let board = lookup(
+        &catalog.boards,
+        "board",
+        "board",
+        &name(&input.board, r.board),
+    )?;
+    let switch = lookup(
+        &catalog.switches,
+        "switch",
+        "switch",
+        &name(&input.switch, r.switch),
+    )?;
+    let material = lookup(
+        &catalog.materials,
+        "material",
+        "material",
+        &name(&input.material, r.material),
+    )?;
     if material.kind != "casting" {
-        return Err(DesignError::bad("material", &material.name, "a casting material (kind = \"casting\")"));
+        return Err(DesignError::bad(
+            "material",
+            &material.name,
+            "a casting material (kind = \"casting\")",
+        ));
     }
     let tooling_material = lookup(
         &catalog.materials,
@@ -88,8 +121,20 @@ pub fn resolve(input: &DesignInput, catalog: &Catalog) -> Result<ResolvedDesign,
     if !(1..=64).contains(&modules) {
         return Err(DesignError::bad("modules", modules, "allowed: 1 to 64"));
     }
-    let cutter = in_range("cutter_diameter_mm", input.cutter_diameter_mm.unwrap_or(r.cutter_diameter_mm), 0.0, 25.4, "mm")?;
-    let wall = in_range("wall_mm", input.wall_mm.unwrap_or(r.wall_mm), 0.0, 20.0, "mm")?;
+    let cutter = in_range(
+        "cutter_diameter_mm",
+        input.cutter_diameter_mm.unwrap_or(r.cutter_diameter_mm),
+        0.0,
+        25.4,
+        "mm",
+    )?;
+    let wall = in_range(
+        "wall_mm",
+        input.wall_mm.unwrap_or(r.wall_mm),
+        0.0,
+        20.0,
+        "mm",
+    )?;
     if wall < cutter {
         return Err(DesignError::bad(
             "wall_mm",
@@ -100,13 +145,27 @@ pub fn resolve(input: &DesignInput, catalog: &Catalog) -> Result<ResolvedDesign,
     let design = ResolvedDesign {
         component_clearance_mm: in_range(
             "component_clearance_mm",
-            input.component_clearance_mm.unwrap_or(r.component_clearance_mm),
+            input
+                .component_clearance_mm
+                .unwrap_or(r.component_clearance_mm),
             0.0,
             5.0,
             "mm",
         )?,
-        joint_gap_mm: in_range("joint_gap_mm", input.joint_gap_mm.unwrap_or(r.joint_gap_mm), 0.0, 10.0, "mm")?,
-        pin_diameter_mm: in_range("pin_diameter_mm", input.pin_diameter_mm.unwrap_or(r.pin_diameter_mm), 1.0, 12.0, "mm")?,
+        joint_gap_mm: in_range(
+            "joint_gap_mm",
+            input.joint_gap_mm.unwrap_or(r.joint_gap_mm),
+            0.0,
+            10.0,
+            "mm",
+        )?,
+        pin_diameter_mm: in_range(
+            "pin_diameter_mm",
+            input.pin_diameter_mm.unwrap_or(r.pin_diameter_mm),
+            1.0,
+            12.0,
+            "mm",
+        )?,
         bore_clearance_mm: in_range(
             "bore_clearance_mm",
             input.bore_clearance_mm.unwrap_or(r.bore_clearance_mm),
@@ -114,8 +173,20 @@ pub fn resolve(input: &DesignInput, catalog: &Catalog) -> Result<ResolvedDesign,
             1.0,
             "mm",
         )?,
-        joint_range_deg: in_range("joint_range_deg", input.joint_range_deg.unwrap_or(r.joint_range_deg), 0.0, 90.0, "degrees")?,
-        max_width_mm: in_range("max_width_mm", input.max_width_mm.unwrap_or(r.max_width_mm), 10.0, 500.0, "mm")?,
+        joint_range_deg: in_range(
+            "joint_range_deg",
+            input.joint_range_deg.unwrap_or(r.joint_range_deg),
+            0.0,
+            90.0,
+            "degrees",
+        )?,
+        max_width_mm: in_range(
+            "max_width_mm",
+            input.max_width_mm.unwrap_or(r.max_width_mm),
+            10.0,
+            500.0,
+            "mm",
+        )?,
         servo,
         battery,
         board,

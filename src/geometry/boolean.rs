@@ -6,26 +6,33 @@ use nalgebra::Point3;
 
 fn to_manifold(mesh: &Mesh, op: &'static str) -> Result<Manifold, GeometryError> {
     let pos: Vec<f64> = mesh.vertices.iter().flat_map(|p| [p.x, p.y, p.z]).collect();
-    let idx: Vec<usize> = mesh.triangles.iter().flat_map(|t| t.map(|i| i as usize)).collect();
+    let idx: Vec<usize> = mesh
+        .triangles
+        .iter()
+        .flat_map(|t| t.map(|i| i as usize))
+        .collect();
     Manifold::new(&pos, &idx).map_err(|reason| GeometryError::Boolean { op, reason })
 }
 
 fn from_manifold(m: &Manifold) -> Mesh {
     let vertices = m.ps.iter().map(|p| Point3::new(p.x, p.y, p.z)).collect();
-    let triangles = m
-        .hs
-        .chunks(3)
-        .map(|h| [h[0].tail as u32, h[1].tail as u32, h[2].tail as u32])
-        .collect();
+    let triangles =
+        m.hs.chunks(3)
+            .map(|h| [h[0].tail as u32, h[1].tail as u32, h[2].tail as u32])
+            .collect();
     Mesh::new(vertices, triangles)
 }
 
 fn apply(a: &Mesh, b: &Mesh, op: OpType, name: &'static str) -> Result<Mesh, GeometryError> {
     let (ma, mb) = (to_manifold(a, name)?, to_manifold(b, name)?);
-    let out = compute_boolean(&ma, &mb, op).map_err(|reason| GeometryError::Boolean { op: name, reason })?;
+    let out = compute_boolean(&ma, &mb, op)
+        .map_err(|reason| GeometryError::Boolean { op: name, reason })?;
     let mesh = from_manifold(&out);
     if mesh.is_empty() {
-        return Err(GeometryError::Boolean { op: name, reason: "the result is empty".into() });
+        return Err(GeometryError::Boolean {
+            op: name,
+            reason: "the result is empty".into(),
+        });
     }
     Ok(mesh)
 }
@@ -50,7 +57,10 @@ pub fn intersection(a: &Mesh, b: &Mesh) -> Result<Mesh, GeometryError> {
 /// sizes even and the kernel fast).
 pub fn union_all(solids: &[Mesh]) -> Result<Mesh, GeometryError> {
     match solids.len() {
-        0 => Err(GeometryError::Boolean { op: "union", reason: "no solids given".into() }),
+        0 => Err(GeometryError::Boolean {
+            op: "union",
+            reason: "no solids given".into(),
+        }),
         1 => Ok(solids[0].clone()),
         n => union(&union_all(&solids[..n / 2])?, &union_all(&solids[n / 2..])?),
     }
@@ -86,7 +96,11 @@ mod tests {
 
     #[test]
     fn flush_union_is_watertight_and_exact() {
-        let m = union(&b(0.0, 0.0, 0.0, 2.0, 2.0, 2.0), &b(2.0, 0.0, 0.0, 4.0, 2.0, 2.0)).unwrap();
+        let m = union(
+            &b(0.0, 0.0, 0.0, 2.0, 2.0, 2.0),
+            &b(2.0, 0.0, 0.0, 4.0, 2.0, 2.0),
+        )
+        .unwrap();
         assert!((m.signed_volume() - 16.0).abs() < 1e-9);
         check_solid("bar", &m).unwrap();
     }
@@ -104,7 +118,10 @@ mod tests {
 
     #[test]
     fn disjoint_intersection_is_an_error_not_a_panic() {
-        let r = intersection(&b(0.0, 0.0, 0.0, 1.0, 1.0, 1.0), &b(5.0, 5.0, 5.0, 6.0, 6.0, 6.0));
+        let r = intersection(
+            &b(0.0, 0.0, 0.0, 1.0, 1.0, 1.0),
+            &b(5.0, 5.0, 5.0, 6.0, 6.0, 6.0),
+        );
         assert!(r.is_err());
     }
 }

@@ -35,7 +35,10 @@ impl Aabb {
 impl Mesh {
     /// Builds a mesh from raw parts.
     pub fn new(vertices: Vec<Point3<f64>>, triangles: Vec<[u32; 3]>) -> Self {
-        Self { vertices, triangles }
+        Self {
+            vertices,
+            triangles,
+        }
     }
 
     /// True when the mesh has no triangles.
@@ -120,7 +123,10 @@ impl Mesh {
             })
             .collect();
         let triangles = self.triangles.iter().map(|&[a, b, c]| [a, c, b]).collect();
-        Mesh { vertices, triangles }
+        Mesh {
+            vertices,
+            triangles,
+        }
     }
 
     /// Appends another mesh's triangles (no boolean: the result is a

@@ -64,7 +64,8 @@ impl Axis {
 /// [`CHORD_TOLERANCE_MM`]; a multiple of four (so the circle's extreme points
 /// along the profile axes are vertices), between 16 and 128.
 pub fn segments_for_radius(radius_mm: f64) -> usize {
-    let ratio = (1.0 - CHORD_TOLERANCE_MM / radius_mm.max(CHORD_TOLERANCE_MM * 2.0)).clamp(-1.0, 1.0);
+    let ratio =
+        (1.0 - CHORD_TOLERANCE_MM / radius_mm.max(CHORD_TOLERANCE_MM * 2.0)).clamp(-1.0, 1.0);
     let n = (std::f64::consts::PI / ratio.acos()).ceil() as usize;
     (n.div_ceil(4) * 4).clamp(16, 128)
 }
@@ -88,7 +89,10 @@ pub fn extrude_convex(
     positive("extrusion length", w1 - w0)?;
     let n = profile.len();
     if n < 3 {
-        return Err(GeometryError::BadDimension { what: "profile vertex count", value: n as f64 });
+        return Err(GeometryError::BadDimension {
+            what: "profile vertex count",
+            value: n as f64,
+        });
     }
     let mut vertices = Vec::with_capacity(2 * n);
     for &w in &[w0, w1] {
@@ -112,7 +116,12 @@ pub fn extrude_convex(
 pub fn cuboid(min: Point3<f64>, max: Point3<f64>) -> Result<Mesh, GeometryError> {
     positive("box length along x", max.x - min.x)?;
     positive("box width along y", max.y - min.y)?;
-    let profile = [(min.x, min.y), (max.x, min.y), (max.x, max.y), (min.x, max.y)];
+    let profile = [
+        (min.x, min.y),
+        (max.x, min.y),
+        (max.x, max.y),
+        (min.x, max.y),
+    ];
     extrude_convex(Axis::Z, &profile, min.z, max.z)
 }
 
@@ -134,7 +143,12 @@ pub fn rounded_box(
         return extrude_convex(axis, &[(u0, v0), (u1, v0), (u1, v1), (u0, v1)], w0, w1);
     }
     let quarter = segments_for_radius(r) / 4;
-    let corners = [(u1 - r, v0 + r), (u1 - r, v1 - r), (u0 + r, v1 - r), (u0 + r, v0 + r)];
+    let corners = [
+        (u1 - r, v0 + r),
+        (u1 - r, v1 - r),
+        (u0 + r, v1 - r),
+        (u0 + r, v0 + r),
+    ];
     let mut profile = Vec::with_capacity(4 * (quarter + 1));
     for (k, &(cu, cv)) in corners.iter().enumerate() {
         let start = -std::f64::consts::FRAC_PI_2 + k as f64 * std::f64::consts::FRAC_PI_2;
@@ -185,7 +199,10 @@ mod tests {
             let c = cylinder_between(axis, Point3::new(1.0, 2.0, 3.0), 2.5, -1.0, 3.0).unwrap();
             let n = segments_for_radius(2.5) as f64;
             let polygon_area = 0.5 * n * 2.5f64.powi(2) * (std::f64::consts::TAU / n).sin();
-            assert!((c.signed_volume() - polygon_area * 4.0).abs() < 1e-9, "{axis:?}");
+            assert!(
+                (c.signed_volume() - polygon_area * 4.0).abs() < 1e-9,
+                "{axis:?}"
+            );
             assert!(crate::geometry::check_solid("cyl", &c).is_ok());
         }
     }
@@ -195,13 +212,22 @@ mod tests {
         for r in [0.8, 1.5, 4.0, 12.0] {
             let n = segments_for_radius(r) as f64;
             let sagitta = r * (1.0 - (std::f64::consts::PI / n).cos());
-            assert!(sagitta <= CHORD_TOLERANCE_MM + 1e-12 || n == 128.0, "r {r}: {sagitta}");
+            assert!(
+                sagitta <= CHORD_TOLERANCE_MM + 1e-12 || n == 128.0,
+                "r {r}: {sagitta}"
+            );
         }
     }
 
     #[test]
     fn rounded_box_area_is_rectangle_minus_corners() {
-        let b = rounded_box(Point3::new(0.0, 0.0, 0.0), Point3::new(10.0, 6.0, 2.0), Axis::Z, 2.0).unwrap();
+        let b = rounded_box(
+            Point3::new(0.0, 0.0, 0.0),
+            Point3::new(10.0, 6.0, 2.0),
+            Axis::Z,
+            2.0,
+        )
+        .unwrap();
         let n = segments_for_radius(2.0) as f64;
         let circle_polygon = 0.5 * n * 4.0 * (std::f64::consts::TAU / n).sin();
         let area = 60.0 - 16.0 + circle_polygon;

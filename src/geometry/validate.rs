@@ -65,7 +65,10 @@ pub fn check_solid(name: &str, mesh: &Mesh) -> Result<SolidReport, GeometryError
     let detail = if r.triangles == 0 {
         "it has no triangles".to_string()
     } else if r.open_or_overshared_edges > 0 {
-        format!("{} edges are not shared by exactly two triangles", r.open_or_overshared_edges)
+        format!(
+            "{} edges are not shared by exactly two triangles",
+            r.open_or_overshared_edges
+        )
     } else if r.inconsistent_edges > 0 {
         format!("{} edges are wound inconsistently", r.inconsistent_edges)
     } else if r.degenerate_triangles > 0 {
@@ -75,7 +78,10 @@ pub fn check_solid(name: &str, mesh: &Mesh) -> Result<SolidReport, GeometryError
     } else {
         return Ok(r);
     };
-    Err(GeometryError::NotWatertight { name: name.to_string(), detail })
+    Err(GeometryError::NotWatertight {
+        name: name.to_string(),
+        detail,
+    })
 }
 
 #[cfg(test)]
@@ -105,13 +111,22 @@ mod tests {
     fn flipped_triangle_is_caught() {
         let mut m = unit_box();
         m.triangles[0] = [m.triangles[0][0], m.triangles[0][2], m.triangles[0][1]];
-        assert!(check_solid("box", &m).unwrap_err().to_string().contains("inconsistently"));
+        assert!(check_solid("box", &m)
+            .unwrap_err()
+            .to_string()
+            .contains("inconsistently"));
     }
 
     #[test]
     fn inside_out_is_caught() {
         let m = unit_box();
-        let flipped = Mesh::new(m.vertices.clone(), m.triangles.iter().map(|&[a, b, c]| [a, c, b]).collect());
-        assert!(check_solid("box", &flipped).unwrap_err().to_string().contains("inward"));
+        let flipped = Mesh::new(
+            m.vertices.clone(),
+            m.triangles.iter().map(|&[a, b, c]| [a, c, b]).collect(),
+        );
+        assert!(check_solid("box", &flipped)
+            .unwrap_err()
+            .to_string()
+            .contains("inward"));
     }
 }

@@ -4,7 +4,10 @@
 use super::layout::{BoxPlan, HolePlan, Layout, ServoPlan, TAP_DRILL_0_80_MM};
 use super::model::{Feature, FeatureKind, Part, PartKind, PartingDirection};
 use crate::design::ResolvedDesign;
-use crate::geometry::{cuboid, cylinder_between, difference_all, rounded_box, union_all, Aabb, Axis, GeometryError, Mesh};
+use crate::geometry::{
+    cuboid, cylinder_between, difference_all, rounded_box, union_all, Aabb, Axis, GeometryError,
+    Mesh,
+};
 use nalgebra::{Point3, Vector3};
 
 /// Overshoot of a cutting tool past the face it cuts through, mm, so the
@@ -14,11 +17,17 @@ const OVERSHOOT_MM: f64 = 1.0;
 const LEVER_BOSS_RADIUS_MM: f64 = 2.6;
 
 pub(super) fn block(b: &BoxPlan) -> Result<Mesh, GeometryError> {
-    cuboid(Point3::new(b.x[0], b.y[0], b.z[0]), Point3::new(b.x[1], b.y[1], b.z[1]))
+    cuboid(
+        Point3::new(b.x[0], b.y[0], b.z[0]),
+        Point3::new(b.x[1], b.y[1], b.z[1]),
+    )
 }
 
 fn aabb(b: &BoxPlan) -> Aabb {
-    Aabb { min: Point3::new(b.x[0], b.y[0], b.z[0]), max: Point3::new(b.x[1], b.y[1], b.z[1]) }
+    Aabb {
+        min: Point3::new(b.x[0], b.y[0], b.z[0]),
+        max: Point3::new(b.x[1], b.y[1], b.z[1]),
+    }
 }
 
 /// A pocket: the component box grown by the clearance, opened up to above
@@ -32,7 +41,11 @@ fn pocket(body: &BoxPlan, l: &Layout) -> BoxPlan {
 fn hole(h: &HolePlan) -> Result<Mesh, GeometryError> {
     let axis = [Axis::X, Axis::Y, Axis::Z][h.axis];
     let m = h.mouth[h.axis];
-    let (w0, w1) = if h.depth > 0.0 { (m - OVERSHOOT_MM, m + h.depth) } else { (m + h.depth, m + OVERSHOOT_MM) };
+    let (w0, w1) = if h.depth > 0.0 {
+        (m - OVERSHOOT_MM, m + h.depth)
+    } else {
+        (m + h.depth, m + OVERSHOOT_MM)
+    };
     cylinder_between(axis, Point3::from(h.mouth), 0.5 * h.diameter, w0, w1)
 }
 
@@ -47,14 +60,24 @@ fn hole_region(h: &HolePlan) -> Aabb {
 }
 
 fn feature(name: &str, kind: FeatureKind, region: Aabb, axis: Option<Axis>) -> Feature {
-    Feature { name: name.to_string(), kind, region, axis }
+    Feature {
+        name: name.to_string(),
+        kind,
+        region,
+        axis,
+    }
 }
 
 /// The main block of a casing between two x faces, vertical edges rounded
 /// to the cutter radius so the mold cavity's corners can be milled.
 fn body(l: &Layout, x0: f64, x1: f64, d: &ResolvedDesign) -> Result<Mesh, GeometryError> {
     let w = 0.5 * l.width;
-    rounded_box(Point3::new(x0, -w, l.z[0]), Point3::new(x1, w, l.z[1]), Axis::Z, 0.5 * d.cutter_diameter_mm + 0.05)
+    rounded_box(
+        Point3::new(x0, -w, l.z[0]),
+        Point3::new(x1, w, l.z[1]),
+        Axis::Z,
+        0.5 * d.cutter_diameter_mm + 0.05,
+    )
 }
 
 /// A yoke lug: a disc of the lug radius around the pin axis, joined to the
@@ -82,8 +105,19 @@ fn lever_boss(l: &Layout, p: [f64; 3]) -> Result<(Mesh, HolePlan), GeometryError
     let side = p[1].signum();
     let wall = side * (0.5 * l.width - OVERSHOOT_MM);
     let face = side * (l.y_rod.abs() - 3.0);
-    let boss = cylinder_between(Axis::Y, Point3::from(p), LEVER_BOSS_RADIUS_MM, wall.min(face), wall.max(face))?;
-    let hole = HolePlan { mouth: [p[0], face, p[2]], axis: 1, depth: -side * 5.0, diameter: TAP_DRILL_0_80_MM };
+    let boss = cylinder_between(
+        Axis::Y,
+        Point3::from(p),
+        LEVER_BOSS_RADIUS_MM,
+        wall.min(face),
+        wall.max(face),
+    )?;
+    let hole = HolePlan {
+        mouth: [p[0], face, p[2]],
+        axis: 1,
+        depth: -side * 5.0,
+        diameter: TAP_DRILL_0_80_MM,
+    };
     Ok((boss, hole))
 }
 
@@ -97,7 +131,10 @@ fn servo_cuts(s: &ServoPlan, l: &Layout) -> Result<Vec<Mesh>, GeometryError> {
 
 fn stage1_parting(l: &Layout) -> PartingDirection {
     // The rods' lever bosses are split by the parting plane through their axis.
-    PartingDirection { pull: Vector3::z(), plane_mm: l.z_rod }
+    PartingDirection {
+        pull: Vector3::z(),
+        plane_mm: l.z_rod,
+    }
 }
 
 fn bore_feature(name: &str, axis: Axis, l: &Layout) -> Feature {
@@ -121,24 +158,62 @@ pub(super) fn casing_1(l: &Layout, d: &ResolvedDesign) -> Result<Part, GeometryE
         lug(l, Axis::Y, bands[0], -l.d1 - OVERSHOOT_MM)?,
         lug(l, Axis::Y, bands[1], -l.d1 - OVERSHOOT_MM)?,
         lever,
-        cylinder_between(Axis::X, Point3::new(0.0, 0.0, l.align_z), r_boss, l.tail_x - l.boss.1, l.tail_x + OVERSHOOT_MM)?,
+        cylinder_between(
+            Axis::X,
+            Point3::new(0.0, 0.0, l.align_z),
+            r_boss,
+            l.tail_x - l.boss.1,
+            l.tail_x + OVERSHOOT_MM,
+        )?,
     ])?;
     let e = l.lug_inner + l.lug_t + OVERSHOOT_MM;
     let mut cuts = servo_cuts(&l.servo_yaw, l)?;
     cuts.push(block(&pocket(&l.battery, l))?);
-    cuts.push(cylinder_between(Axis::Y, Point3::origin(), l.bore_r, -e, e)?);
-    let holes: Vec<HolePlan> = l.servo_yaw.holes.iter().copied().chain([lever_hole]).collect();
+    cuts.push(cylinder_between(
+        Axis::Y,
+        Point3::origin(),
+        l.bore_r,
+        -e,
+        e,
+    )?);
+    let holes: Vec<HolePlan> = l
+        .servo_yaw
+        .holes
+        .iter()
+        .copied()
+        .chain([lever_hole])
+        .collect();
     for h in &holes {
         cuts.push(hole(h)?);
     }
     let mesh = difference_all(&solid, &cuts)?;
     let mut features = vec![bore_feature("pitch_pin_bores", Axis::Y, l)];
     features.extend(holes.iter().enumerate().map(|(i, h)| {
-        feature(&format!("mounting_hole_{}", i + 1), FeatureKind::Drilled, hole_region(h), Some(Axis::Y))
+        feature(
+            &format!("mounting_hole_{}", i + 1),
+            FeatureKind::Drilled,
+            hole_region(h),
+            Some(Axis::Y),
+        )
     }));
-    features.push(feature("yaw_servo_pocket", FeatureKind::Molded, aabb(&pocket(&l.servo_yaw.body, l)), None));
-    features.push(feature("battery_pocket", FeatureKind::Molded, aabb(&pocket(&l.battery, l)), None));
-    Ok(Part { kind: PartKind::Casing1, mesh, features, parting: stage1_parting(l) })
+    features.push(feature(
+        "yaw_servo_pocket",
+        FeatureKind::Molded,
+        aabb(&pocket(&l.servo_yaw.body, l)),
+        None,
+    ));
+    features.push(feature(
+        "battery_pocket",
+        FeatureKind::Molded,
+        aabb(&pocket(&l.battery, l)),
+        None,
+    ));
+    Ok(Part {
+        kind: PartKind::Casing1,
+        mesh,
+        features,
+        parting: stage1_parting(l),
+    })
 }
 
 /// Casing half 2 (head side): pitch servo, board and switch pockets, yaw
@@ -154,14 +229,32 @@ pub(super) fn casing_2(l: &Layout, d: &ResolvedDesign) -> Result<Part, GeometryE
     ])?;
     let e = l.lug_inner + l.lug_t + OVERSHOOT_MM;
     let (r_socket, depth) = l.socket;
-    let socket = cylinder_between(Axis::X, Point3::new(0.0, 0.0, l.align_z), r_socket, l.head_x - depth, l.head_x + OVERSHOOT_MM)?;
+    let socket = cylinder_between(
+        Axis::X,
+        Point3::new(0.0, 0.0, l.align_z),
+        r_socket,
+        l.head_x - depth,
+        l.head_x + OVERSHOOT_MM,
+    )?;
     let mut cuts = servo_cuts(&l.servo_pitch, l)?;
     cuts.push(block(&pocket(&l.board, l))?);
     cuts.push(block(&pocket(&l.switch, l))?);
-    cuts.push(cylinder_between(Axis::Z, Point3::origin(), l.bore_r, -e, e)?);
+    cuts.push(cylinder_between(
+        Axis::Z,
+        Point3::origin(),
+        l.bore_r,
+        -e,
+        e,
+    )?);
     cuts.push(socket);
-    let holes: Vec<HolePlan> =
-        l.servo_pitch.holes.iter().chain(l.board_holes.iter()).copied().chain([lever_hole]).collect();
+    let holes: Vec<HolePlan> = l
+        .servo_pitch
+        .holes
+        .iter()
+        .chain(l.board_holes.iter())
+        .copied()
+        .chain([lever_hole])
+        .collect();
     for h in &holes {
         cuts.push(hole(h)?);
     }
@@ -173,7 +266,11 @@ pub(super) fn casing_2(l: &Layout, d: &ResolvedDesign) -> Result<Part, GeometryE
         "yoke_gap",
         FeatureKind::SplitCore,
         Aabb {
-            min: Point3::new(-l.lug_r - OVERSHOOT_MM, -l.lug_r - 0.2, -(l.lug_inner + 0.2)),
+            min: Point3::new(
+                -l.lug_r - OVERSHOOT_MM,
+                -l.lug_r - 0.2,
+                -(l.lug_inner + 0.2),
+            ),
             max: Point3::new(l.d2 + 0.2, l.lug_r + 0.2, l.lug_inner + 0.2),
         },
         Some(Axis::X),
@@ -190,10 +287,35 @@ pub(super) fn casing_2(l: &Layout, d: &ResolvedDesign) -> Result<Part, GeometryE
     ));
     features.extend(holes.iter().enumerate().map(|(i, h)| {
         let axis = [Axis::X, Axis::Y, Axis::Z][h.axis];
-        feature(&format!("mounting_hole_{}", i + 1), FeatureKind::Drilled, hole_region(h), Some(axis))
+        feature(
+            &format!("mounting_hole_{}", i + 1),
+            FeatureKind::Drilled,
+            hole_region(h),
+            Some(axis),
+        )
     }));
-    features.push(feature("pitch_servo_pocket", FeatureKind::Molded, aabb(&pocket(&l.servo_pitch.body, l)), None));
-    features.push(feature("board_pocket", FeatureKind::Molded, aabb(&pocket(&l.board, l)), None));
-    features.push(feature("switch_pocket", FeatureKind::Molded, aabb(&pocket(&l.switch, l)), None));
-    Ok(Part { kind: PartKind::Casing2, mesh, features, parting: stage1_parting(l) })
+    features.push(feature(
+        "pitch_servo_pocket",
+        FeatureKind::Molded,
+        aabb(&pocket(&l.servo_pitch.body, l)),
+        None,
+    ));
+    features.push(feature(
+        "board_pocket",
+        FeatureKind::Molded,
+        aabb(&pocket(&l.board, l)),
+        None,
+    ));
+    features.push(feature(
+        "switch_pocket",
+        FeatureKind::Molded,
+        aabb(&pocket(&l.switch, l)),
+        None,
+    ));
+    Ok(Part {
+        kind: PartKind::Casing2,
+        mesh,
+        features,
+        parting: stage1_parting(l),
+    })
 }

@@ -18,5 +18,13 @@ pub(super) fn cross(l: &Layout) -> Result<Part, GeometryError> {
         cylinder_between(Axis::Z, Point3::origin(), l.pin_r, -reach, reach)?,
     ])?;
     // Stage 2: the cross's own mold splits on the plane through both pin axes' centre.
-    Ok(Part { kind: PartKind::Cross, mesh, features: Vec::new(), parting: PartingDirection { pull: Vector3::z(), plane_mm: 0.0 } })
+    Ok(Part {
+        kind: PartKind::Cross,
+        mesh,
+        features: Vec::new(),
+        parting: PartingDirection {
+            pull: Vector3::z(),
+            plane_mm: 0.0,
+        },
+    })
 }

@@ -199,11 +199,24 @@ impl Row {
         let a = self.x + self.step * self.wall;
         let b = a + self.step * len;
         self.x = b;
-        if self.step > 0.0 { [a, b] } else { [b, a] }
+        if self.step > 0.0 {
+            [a, b]
+        } else {
+            [b, a]
+        }
     }
 }
 
-fn servo_plan(d: &ResolvedDesign, pocket_x: [f64; 2], side: f64, toward_joint: f64, z_shaft: f64, width_in: f64, width: f64, z_top: f64) -> ServoPlan {
+fn servo_plan(
+    d: &ResolvedDesign,
+    pocket_x: [f64; 2],
+    side: f64,
+    toward_joint: f64,
+    z_shaft: f64,
+    width_in: f64,
+    width: f64,
+    z_top: f64,
+) -> ServoPlan {
     let s = &d.servo;
     let c = d.component_clearance_mm;
     let [len, wid, hgt] = s.body_mm;
@@ -212,11 +225,26 @@ fn servo_plan(d: &ResolvedDesign, pocket_x: [f64; 2], side: f64, toward_joint: f
     let y_top = side * (0.5 * width_in - c);
     let y_bot = y_top - side * hgt;
     let ys = |a: f64, b: f64| [a.min(b), a.max(b)];
-    let body = BoxPlan { x: [x0, x0 + len], y: ys(y_bot, y_top), z: [z_shaft - 0.5 * wid, z_shaft + 0.5 * wid] };
-    let ear_y = ys(y_bot + side * s.ear_underside_z_mm, y_bot + side * (s.ear_underside_z_mm + s.ear_thickness_mm));
+    let body = BoxPlan {
+        x: [x0, x0 + len],
+        y: ys(y_bot, y_top),
+        z: [z_shaft - 0.5 * wid, z_shaft + 0.5 * wid],
+    };
+    let ear_y = ys(
+        y_bot + side * s.ear_underside_z_mm,
+        y_bot + side * (s.ear_underside_z_mm + s.ear_thickness_mm),
+    );
     let ears = [
-        BoxPlan { x: [x0 - over, x0], y: ear_y, z: body.z },
-        BoxPlan { x: [x0 + len, x0 + len + over], y: ear_y, z: body.z },
+        BoxPlan {
+            x: [x0 - over, x0],
+            y: ear_y,
+            z: body.z,
+        },
+        BoxPlan {
+            x: [x0 + len, x0 + len + over],
+            y: ear_y,
+            z: body.z,
+        },
     ];
     // Screws go through the ear towards the case bottom into the casing.
     let ear_face = if side > 0.0 { ear_y[1] } else { ear_y[0] };
@@ -227,14 +255,25 @@ fn servo_plan(d: &ResolvedDesign, pocket_x: [f64; 2], side: f64, toward_joint: f
         diameter: TAP_DRILL_0_80_MM,
     });
     // The shaft sits at the case end nearer the joint.
-    let xs = if toward_joint < 0.0 { x0 + s.shaft_from_near_end_mm } else { x0 + len - s.shaft_from_near_end_mm };
+    let xs = if toward_joint < 0.0 {
+        x0 + s.shaft_from_near_end_mm
+    } else {
+        x0 + len - s.shaft_from_near_end_mm
+    };
     let shaft_slot = BoxPlan {
         x: [xs - HUB_RADIUS_MM, xs + HUB_RADIUS_MM],
         y: ys(side * (0.5 * width_in - 1.0), side * (0.5 * width + 1.0)),
         z: [z_shaft - HUB_RADIUS_MM, z_top + 1.0],
     };
     let y_horn = side * (0.5 * width + HORN_GAP_MM + HORN_THICKNESS_MM + BALL_OFFSET_MM);
-    ServoPlan { body, ears, shaft: [xs, y_horn, z_shaft], side, shaft_slot, holes }
+    ServoPlan {
+        body,
+        ears,
+        shaft: [xs, y_horn, z_shaft],
+        side,
+        shaft_slot,
+        holes,
+    }
 }
 
 /// Lays out the module for a resolved design.
@@ -254,9 +293,14 @@ pub fn layout(d: &ResolvedDesign) -> Layout {
     let d1 = clear_distance(lug_inner + lug_t, lug_r, d.joint_gap_mm, max_deg);
     let d2 = d1;
     // --- Cross-section: pockets as wide as the widest component on its side.
-    let width_in = [s_hgt, d.battery.body_mm[1], d.board.body_mm[1], d.switch.body_mm[0]]
-        .into_iter()
-        .fold(0.0, f64::max)
+    let width_in = [
+        s_hgt,
+        d.battery.body_mm[1],
+        d.board.body_mm[1],
+        d.switch.body_mm[0],
+    ]
+    .into_iter()
+    .fold(0.0, f64::max)
         + 2.0 * c;
     let width = width_in + 2.0 * t;
     // --- Linkage height: lever arm about the pitch axis = ratio × horn radius,
@@ -269,27 +313,47 @@ pub fn layout(d: &ResolvedDesign) -> Layout {
     let standing = |h: f64| floor_top + c + h;
     let sw = &d.switch;
     let board_stack = d.board.body_mm[0] + c + sw.body_mm[2];
-    let z_top = [z_shaft + 0.5 * s_wid, standing(d.battery.body_mm[0]), standing(board_stack), lug_inner + lug_t]
-        .into_iter()
-        .fold(f64::MIN, f64::max)
+    let z_top = [
+        z_shaft + 0.5 * s_wid,
+        standing(d.battery.body_mm[0]),
+        standing(board_stack),
+        lug_inner + lug_t,
+    ]
+    .into_iter()
+    .fold(f64::MIN, f64::max)
         + c;
     let z_bot = (floor_top - t).min(-(lug_inner + lug_t));
     // --- Rows of pockets along x, from the joint outwards.
-    let mut row1 = Row { x: -d1, step: -1.0, wall: t };
+    let mut row1 = Row {
+        x: -d1,
+        step: -1.0,
+        wall: t,
+    };
     let yaw_x = row1.pocket(s.ear_span_mm + 2.0 * c);
     let bat_x = row1.pocket(d.battery.body_mm[2] + 2.0 * c);
     let tail_x = row1.x - t;
-    let mut row2 = Row { x: d2, step: 1.0, wall: t };
+    let mut row2 = Row {
+        x: d2,
+        step: 1.0,
+        wall: t,
+    };
     let pitch_x = row2.pocket(s.ear_span_mm + 2.0 * c);
     let board_x = row2.pocket(d.board.body_mm[2].max(d.switch.body_mm[1]) + 2.0 * c);
-    let socket = (BOSS_RADIUS_MM + SOCKET_CLEARANCE_MM, BOSS_LENGTH_MM + SOCKET_CLEARANCE_MM);
+    let socket = (
+        BOSS_RADIUS_MM + SOCKET_CLEARANCE_MM,
+        BOSS_LENGTH_MM + SOCKET_CLEARANCE_MM,
+    );
     let head_x = row2.x + t + socket.1;
     let inset = |r: [f64; 2]| [r[0] + c, r[1] - c];
     let servo_yaw = servo_plan(d, yaw_x, -1.0, 1.0, z_shaft, width_in, width, z_top);
     let servo_pitch = servo_plan(d, pitch_x, 1.0, -1.0, z_shaft, width_in, width, z_top);
     let centered = |w: f64| [-0.5 * w, 0.5 * w];
     let bottom_up = |h: f64| [floor_top + c, floor_top + c + h];
-    let battery = BoxPlan { x: inset(bat_x), y: centered(d.battery.body_mm[1]), z: bottom_up(d.battery.body_mm[0]) };
+    let battery = BoxPlan {
+        x: inset(bat_x),
+        y: centered(d.battery.body_mm[1]),
+        z: bottom_up(d.battery.body_mm[0]),
+    };
     let board_mid = 0.5 * (board_x[0] + board_x[1]);
     let board_t = d.board.body_mm[2];
     let board = BoxPlan {
@@ -299,14 +363,21 @@ pub fn layout(d: &ResolvedDesign) -> Layout {
     };
     // Board screws go through the board face into the wall behind it (+x).
     let board_holes = [-0.3, 0.3].map(|f| HolePlan {
-        mouth: [board.x[0], f * d.board.body_mm[1], board.z[0] + 0.75 * d.board.body_mm[0]],
+        mouth: [
+            board.x[0],
+            f * d.board.body_mm[1],
+            board.z[0] + 0.75 * d.board.body_mm[0],
+        ],
         axis: 0,
         depth: board_x[1] - board.x[0] + 0.8 * t,
         diameter: TAP_DRILL_0_80_MM,
     });
     let switch_mid = board_mid;
     let switch = BoxPlan {
-        x: [switch_mid - 0.5 * sw.body_mm[1], switch_mid + 0.5 * sw.body_mm[1]],
+        x: [
+            switch_mid - 0.5 * sw.body_mm[1],
+            switch_mid + 0.5 * sw.body_mm[1],
+        ],
         y: centered(sw.body_mm[0]),
         z: [z_top - c - sw.body_mm[2], z_top - c],
     };

@@ -29,7 +29,14 @@ pub fn build_module(design: &ResolvedDesign) -> Result<ModuleParts, GeometryErro
     let cross = cross::cross(&l)?;
     let components = components::place(&l, design)?;
     let rods = components::push_rods(&l, design);
-    Ok(ModuleParts { casing_1, casing_2, cross, components, rods, layout: components::summary(&l) })
+    Ok(ModuleParts {
+        casing_1,
+        casing_2,
+        cross,
+        components,
+        rods,
+        layout: components::summary(&l),
+    })
 }
 
 #[cfg(test)]
@@ -48,7 +55,12 @@ mod tests {
         let m = build_module(&reference()).unwrap();
         for p in m.parts() {
             let r = check_solid(p.kind.file_stem(), &p.mesh).unwrap();
-            eprintln!("{}: {} tris, {:.1} mm3", p.kind.file_stem(), r.triangles, r.volume_mm3);
+            eprintln!(
+                "{}: {} tris, {:.1} mm3",
+                p.kind.file_stem(),
+                r.triangles,
+                r.volume_mm3
+            );
         }
         for c in &m.components {
             check_solid(&c.name, &c.envelope).unwrap();
