@@ -192,6 +192,8 @@ pub struct CheckReport {
     pub checks: Vec<CheckResult>,
     /// True when every check passed.
     pub all_pass: bool,
+    /// The options the checks ran with.
+    pub options: CheckOptions,
     /// Range of motion per axis and direction, corners, query count.
     pub range_of_motion: range_of_motion::RangeOfMotion,
     /// Push-rod linkages: curves and maps.
@@ -268,6 +270,7 @@ pub fn run_all(
     Ok(CheckReport {
         checks,
         all_pass,
+        options: opts.clone(),
         range_of_motion: rom,
         linkages,
         cross_section: section,
