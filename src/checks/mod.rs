@@ -30,7 +30,6 @@ pub mod machinability;
 pub mod moldability;
 pub mod range_of_motion;
 mod raycast;
-mod tri_tri;
 pub mod walls;
 
 pub use error::CheckError;
