@@ -207,27 +207,33 @@ pub fn rest_material(hf: &HeightField, r_fit: f64, r_cover: f64) -> Vec<f64> {
 fn level_over_square(hf: &HeightField, k: usize) -> Vec<bool> {
     let (nx, ny) = (hf.nx, hf.ny);
     let g = &hf.height;
-    // Row pass then column pass of the window's max and min.
-    let mut row_max = vec![0.0; g.len()];
-    let mut row_min = vec![0.0; g.len()];
+    // A window holding two heights holds two neighbouring cells that
+    // differ; mark every cell that differs from a 4-neighbour and count the
+    // marks in each window with a summed-area table. (A mark caused by a
+    // neighbour outside the window only makes the window look uneven:
+    // slower, never wrong.)
+    let rough = |i: usize, j: usize| {
+        let h = g[j * nx + i];
+        (i > 0 && g[j * nx + i - 1] != h)
+            || (i + 1 < nx && g[j * nx + i + 1] != h)
+            || (j > 0 && g[(j - 1) * nx + i] != h)
+            || (j + 1 < ny && g[(j + 1) * nx + i] != h)
+    };
+    let w = nx + 1;
+    let mut sat = vec![0u32; w * (ny + 1)];
     for j in 0..ny {
         for i in 0..nx {
-            let (lo, hi) = (i.saturating_sub(k), (i + k).min(nx - 1));
-            let row = &g[j * nx + lo..=j * nx + hi];
-            row_max[j * nx + i] = row.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-            row_min[j * nx + i] = row.iter().copied().fold(f64::INFINITY, f64::min);
+            sat[(j + 1) * w + i + 1] =
+                rough(i, j) as u32 + sat[j * w + i + 1] + sat[(j + 1) * w + i] - sat[j * w + i];
         }
     }
     let mut out = vec![false; g.len()];
     for j in 0..ny {
-        let (lo, hi) = (j.saturating_sub(k), (j + k).min(ny - 1));
+        let (j0, j1) = (j.saturating_sub(k), (j + k).min(ny - 1) + 1);
         for i in 0..nx {
-            let (mut mx, mut mn) = (f64::NEG_INFINITY, f64::INFINITY);
-            for jj in lo..=hi {
-                mx = mx.max(row_max[jj * nx + i]);
-                mn = mn.min(row_min[jj * nx + i]);
-            }
-            out[j * nx + i] = mx == mn;
+            let (i0, i1) = (i.saturating_sub(k), (i + k).min(nx - 1) + 1);
+            let count = sat[j1 * w + i1] + sat[j0 * w + i0] - sat[j0 * w + i1] - sat[j1 * w + i0];
+            out[j * nx + i] = count == 0;
         }
     }
     out
