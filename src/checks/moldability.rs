@@ -133,9 +133,9 @@ fn regions(mesh: &Mesh, faces: &[usize]) -> Vec<Vec<usize>> {
         }
     }
     let mut groups: HashMap<usize, Vec<usize>> = HashMap::new();
-    for k in 0..faces.len() {
+    for (k, &face) in faces.iter().enumerate() {
         let r = find(&mut parent, k);
-        groups.entry(r).or_default().push(faces[k]);
+        groups.entry(r).or_default().push(face);
     }
     let mut out: Vec<Vec<usize>> = groups.into_values().collect();
     out.sort_by_key(|g| g[0]);
