@@ -1,7 +1,7 @@
 //! Purchased components placed in their pockets, and the push-rods.
 
 use super::casing::block;
-use super::layout::{BoxPlan, Layout, ServoPlan, ROD_DIAMETER_MM};
+use super::layout::{BoxPlan, Layout, ServoPlan, BALL_RADIUS_MM, ROD_DIAMETER_MM};
 use super::model::{Carrier, ComponentKind, JointAxis, ModuleLayout, PlacedComponent, PushRod};
 use crate::design::ResolvedDesign;
 use crate::geometry::{cylinder_between, union_all, Aabb, Axis, GeometryError, Mesh};
@@ -152,6 +152,7 @@ fn rod(
         lever_carrier,
         rod_length_mm: (horn - lever).norm(),
         rod_diameter_mm: ROD_DIAMETER_MM,
+        ball_radius_mm: BALL_RADIUS_MM,
         servo_travel_deg: d.servo.travel_deg,
     }
 }
