@@ -1,6 +1,7 @@
 //! Runs the stages of `modgen build` in order. Each stage takes the plain
 //! data of earlier stages and returns its own; nothing reaches back.
 
+use crate::checks::{run_all, CheckError, CheckOptions, CheckReport};
 use crate::design::ResolvedDesign;
 use crate::geometry::{check_solid, GeometryError};
 use crate::mass::{mass_report, MassReport};
@@ -17,6 +18,8 @@ pub struct BuildOutput {
     pub parts: ModuleParts,
     /// Mass properties.
     pub mass: MassReport,
+    /// The design checks, once run ([`BuildOutput::checked`]).
+    pub checks: Option<CheckReport>,
 }
 
 /// The summary `modgen build` prints (and, with `--json`, its document).
@@ -47,14 +50,49 @@ pub struct BuildSummary {
     /// Frontal cross-section of the module's bounding envelope (width over
     /// the rods × height), m².
     pub frontal_section_bbox_m2: f64,
+    /// True area of the module's frontal silhouette with its protrusions
+    /// (rods, switch lever), m²; from the checks.
+    pub frontal_section_m2: Option<f64>,
+    /// The same without protrusions, m².
+    pub frontal_section_body_m2: Option<f64>,
+    /// Design checks run and failed.
+    pub checks_run: usize,
+    /// Names of the failed checks.
+    pub checks_failed: Vec<String>,
     /// Warnings about the chosen components (e.g. a 1S pack with a 4.8 V servo).
     pub warnings: Vec<String>,
 }
 
 impl BuildOutput {
-    /// The joint range the gait may use, degrees.
+    /// The joint range the gait may use on `axis`, degrees either way: the
+    /// smaller side of what the range-of-motion sweep and the linkage's servo
+    /// travel both allow, or the design requirement before the checks ran.
+    pub fn usable_range_deg(&self, axis: crate::parts::JointAxis) -> f64 {
+        let Some(c) = &self.checks else {
+            return self.design.joint_range_deg;
+        };
+        let rom = match axis {
+            crate::parts::JointAxis::Pitch => c.range_of_motion.pitch_range_deg,
+            crate::parts::JointAxis::Yaw => c.range_of_motion.yaw_range_deg,
+        };
+        let mut usable = rom[0].abs().min(rom[1].abs());
+        if let Some(l) = c.linkages.iter().find(|l| l.map.axis == axis) {
+            usable = usable
+                .min(l.covered_range_deg[0].abs())
+                .min(l.covered_range_deg[1].abs());
+        }
+        usable
+    }
+
+    /// The joint range the URDF limits give, degrees (pitch).
     pub fn joint_range_deg(&self) -> f64 {
-        self.design.joint_range_deg
+        self.usable_range_deg(crate::parts::JointAxis::Pitch)
+    }
+
+    /// Runs the design checks on this build.
+    pub fn checked(mut self, opts: &CheckOptions) -> Result<Self, CheckError> {
+        self.checks = Some(run_all(&self.design, &self.parts, opts)?);
+        Ok(self)
     }
 
     /// The `reports/mass.json` document: the mass report plus the units and
@@ -66,7 +104,21 @@ impl BuildOutput {
                 "frame".into(),
                 json!("module frame: x along the body towards the head, y to the side (pitch axis), z up (yaw axis), origin at the U-joint centre; the link frame is the same axes at its rear pitch axis; izz_kg_m2 is about the pitch axis direction, the planar gait model's z"),
             );
-            map.insert("joint_range_deg".into(), json!({ "pitch": self.joint_range_deg(), "yaw": self.joint_range_deg(), "source": "design requirement" }));
+            use crate::parts::JointAxis;
+            let source = if self.checks.is_some() {
+                "range-of-motion sweep and push-rod servo travel (checks), the smaller side"
+            } else {
+                "design requirement (checks not run)"
+            };
+            map.insert(
+                "joint_range_deg".into(),
+                json!({
+                    "pitch": self.usable_range_deg(JointAxis::Pitch),
+                    "yaw": self.usable_range_deg(JointAxis::Yaw),
+                    "required": self.design.joint_range_deg,
+                    "source": source,
+                }),
+            );
             map.insert("modules".into(), json!(self.design.modules));
         }
         v
@@ -94,6 +146,19 @@ impl BuildOutput {
             width_over_rods_m: l.width_over_rods_mm * 1e-3,
             height_m: height_mm * 1e-3,
             frontal_section_bbox_m2: l.width_over_rods_mm * height_mm * 1e-6,
+            frontal_section_m2: self
+                .checks
+                .as_ref()
+                .map(|c| c.cross_section.with_protrusions.area_mm2 * 1e-6),
+            frontal_section_body_m2: self
+                .checks
+                .as_ref()
+                .map(|c| c.cross_section.body.area_mm2 * 1e-6),
+            checks_run: self.checks.as_ref().map_or(0, |c| c.checks.len()),
+            checks_failed: self
+                .checks
+                .as_ref()
+                .map_or(Vec::new(), |c| c.failed().map(|r| r.name.clone()).collect()),
             warnings: crate::catalog::pairing_warnings(&self.design.servo, &self.design.battery),
         }
     }
@@ -114,5 +179,6 @@ pub fn build(design: &ResolvedDesign) -> Result<BuildOutput, GeometryError> {
         design: design.clone(),
         parts,
         mass,
+        checks: None,
     })
 }

@@ -31,6 +31,7 @@ fn build_writes_every_output() {
         "parts/module.stl",
         "reports/mass.json",
         "reports/robot.urdf",
+        "reports/checks.json",
     ] {
         assert!(dir.join(f).is_file(), "missing {f}");
     }
@@ -83,7 +84,11 @@ fn reference_meets_the_envelope_targets() {
     // Computed, not assumed: two servos, battery, board, switch and urethane.
     let module = s["module_mass_kg"].as_f64().unwrap();
     assert!(module > 3.0 * 0.015, "module mass {module}");
-    assert_eq!(doc["written"].as_array().unwrap().len(), 6);
+    assert_eq!(doc["written"].as_array().unwrap().len(), 7);
+    assert!(
+        doc["checks"].as_array().unwrap().len() > 20,
+        "the checks are part of the build output"
+    );
 }
 
 #[test]
@@ -294,4 +299,38 @@ fn a_one_cell_pack_is_built_but_warned_about() {
     let reference = modgen(&["build", "--json", "--out", dir.to_str().unwrap()]);
     let doc: Value = serde_json::from_slice(&reference.stdout).unwrap();
     assert!(doc["summary"]["warnings"].as_array().unwrap().is_empty());
+}
+
+#[test]
+fn strict_build_writes_its_outputs_and_exits_3_on_a_failed_check() {
+    let dir = scratch("strict_build");
+    let out = modgen(&["build", "--strict", "--out", dir.to_str().unwrap()]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    // The reference design fails checks (see reports/checks.json): the
+    // failure is reported and, under --strict, is exit code 3.
+    assert_eq!(out.status.code(), Some(3), "{err}");
+    assert!(err.contains("design checks failed"), "{err}");
+    assert!(dir.join("reports/checks.json").is_file());
+    let checks: Value =
+        serde_json::from_slice(&std::fs::read(dir.join("reports/checks.json")).unwrap()).unwrap();
+    assert_eq!(checks["all_pass"], false);
+}
+
+#[test]
+fn mass_feed_joint_range_comes_from_the_checks() {
+    let dir = build_reference("joint_range_feed");
+    let m = mass_json(&dir);
+    let checks: Value =
+        serde_json::from_slice(&std::fs::read(dir.join("reports/checks.json")).unwrap()).unwrap();
+    let pitch = m["joint_range_deg"]["pitch"].as_f64().unwrap();
+    let rom = &checks["range_of_motion"]["pitch_range_deg"];
+    let rom_min = rom[0]
+        .as_f64()
+        .unwrap()
+        .abs()
+        .min(rom[1].as_f64().unwrap().abs());
+    assert!(
+        pitch > 0.0 && pitch <= rom_min + 1e-9,
+        "{pitch} vs ROM {rom_min}"
+    );
 }

@@ -1,5 +1,6 @@
 //! `modgen build`.
 
+use super::check::{check_error, CheckFlags};
 use super::{print_json, CliError, DesignFlags};
 use crate::export::{build_files, write_atomically};
 use crate::pipeline::build;
@@ -13,6 +14,9 @@ pub struct BuildArgs {
     /// The design.
     #[command(flatten)]
     pub design: DesignFlags,
+    /// The check limits and --strict.
+    #[command(flatten)]
+    pub checks: CheckFlags,
     /// Output folder; parts/, molds/ and reports/ go below it.
     #[arg(long, value_name = "DIR", default_value = ".")]
     pub out: PathBuf,
@@ -24,16 +28,22 @@ pub struct BuildArgs {
 /// Runs `modgen build`.
 pub fn run(args: BuildArgs) -> Result<(), CliError> {
     let (_catalog, design) = args.design.resolve()?;
+    let opts = args.checks.options()?;
     let output = build(&design).map_err(|e| CliError::Failed(format!("geometry: {e}")))?;
+    let output = output.checked(&opts).map_err(check_error)?;
     let files = build_files(&output).map_err(CliError::Failed)?;
     let written = write_atomically(&args.out, &files)
         .map_err(|e| CliError::Failed(format!("cannot write output: {e}")))?;
     let summary = output.summary();
     if args.json {
         let paths: Vec<String> = written.iter().map(|p| p.display().to_string()).collect();
-        return print_json(
-            &json!({ "summary": summary, "mass": output.mass_feed(), "written": paths }),
-        );
+        print_json(&json!({
+            "summary": summary,
+            "mass": output.mass_feed(),
+            "checks": output.checks.as_ref().map(|c| &c.checks),
+            "written": paths,
+        }))?;
+        return verdict(&args.checks, &output);
     }
     println!(
         "modgen build: servo {}, battery {}, material {}",
@@ -64,10 +74,30 @@ pub fn run(args: BuildArgs) -> Result<(), CliError> {
         m.link.izz_thin_rod_kg_m2
     );
     println!(
-        "  envelope: {:.1} mm wide over the push-rods, {:.1} mm high, frontal bounding section {:.1} cm2",
+        "  envelope: {:.1} mm wide over the push-rods, {:.1} mm high; frontal section {:.1} cm2 ({:.1} cm2 without rods and switch lever; bounding box {:.1} cm2)",
         summary.width_over_rods_m * 1e3,
         summary.height_m * 1e3,
+        summary.frontal_section_m2.unwrap_or(f64::NAN) * 1e4,
+        summary.frontal_section_body_m2.unwrap_or(f64::NAN) * 1e4,
         summary.frontal_section_bbox_m2 * 1e4
+    );
+    let joint = |a| output.usable_range_deg(a);
+    println!(
+        "  usable joint range: pitch ±{:.1} deg, yaw ±{:.1} deg (required ±{:.1})",
+        joint(crate::parts::JointAxis::Pitch),
+        joint(crate::parts::JointAxis::Yaw),
+        output.design.joint_range_deg
+    );
+    println!(
+        "  checks: {} run, {} failed{}{} (reports/checks.json; `modgen check` prints the table)",
+        summary.checks_run,
+        summary.checks_failed.len(),
+        if summary.checks_failed.is_empty() {
+            ""
+        } else {
+            ": "
+        },
+        summary.checks_failed.join(", ")
     );
     for w in &summary.warnings {
         println!("  warning: {w}");
@@ -77,5 +107,12 @@ pub fn run(args: BuildArgs) -> Result<(), CliError> {
         written.len(),
         args.out.display()
     );
-    Ok(())
+    verdict(&args.checks, &output)
+}
+
+fn verdict(flags: &CheckFlags, output: &crate::pipeline::BuildOutput) -> Result<(), CliError> {
+    match &output.checks {
+        Some(report) => flags.verdict(report),
+        None => Ok(()),
+    }
 }

@@ -10,6 +10,17 @@ pub struct CheckArgs {
     /// The design.
     #[command(flatten)]
     pub design: DesignFlags,
+    /// The check limits.
+    #[command(flatten)]
+    pub checks: CheckFlags,
+    /// Print one JSON document instead of the text table.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Check limits and `--strict`, shared by `check` and `build`.
+#[derive(Debug, Clone, Args)]
+pub struct CheckFlags {
     /// Largest allowed frontal cross-section (module and gait envelope), cm².
     #[arg(
         long,
@@ -34,26 +45,39 @@ pub struct CheckArgs {
         allow_negative_numbers = true
     )]
     pub flute_length: f64,
-    /// Exit with code 3 when any check fails.
+    /// Exit with code 3 when any check fails (outputs are still written).
     #[arg(long)]
     pub strict: bool,
-    /// Print one JSON document instead of the text table.
-    #[arg(long)]
-    pub json: bool,
 }
 
-impl CheckArgs {
-    fn options(&self) -> CheckOptions {
-        CheckOptions {
+impl CheckFlags {
+    /// The validated check options.
+    pub fn options(&self) -> Result<CheckOptions, CliError> {
+        let opts = CheckOptions {
             max_section_cm2: self.max_section,
             gait_angle_deg: self.gait_angle,
             cutter_flute_length_mm: self.flute_length,
             ..CheckOptions::default()
+        };
+        opts.validate().map_err(check_error)?;
+        Ok(opts)
+    }
+
+    /// Under `--strict`, a failed check is exit code 3.
+    pub fn verdict(&self, report: &CheckReport) -> Result<(), CliError> {
+        if self.strict && !report.all_pass {
+            let names: Vec<&str> = report.failed().map(|c| c.name.as_str()).collect();
+            return Err(CliError::Strict(format!(
+                "{} design checks failed: {}",
+                names.len(),
+                names.join(", ")
+            )));
         }
+        Ok(())
     }
 }
 
-fn check_error(e: CheckError) -> CliError {
+pub(super) fn check_error(e: CheckError) -> CliError {
     match e {
         CheckError::BadOption {
             name,
@@ -118,8 +142,7 @@ pub fn format_table(report: &CheckReport) -> String {
 /// Runs `modgen check`.
 pub fn run(args: CheckArgs) -> Result<(), CliError> {
     let (_catalog, design) = args.design.resolve()?;
-    let opts = args.options();
-    opts.validate().map_err(check_error)?;
+    let opts = args.checks.options()?;
     let parts = crate::parts::build_module(&design).map_err(|e| CliError::Failed(e.to_string()))?;
     let report = run_all(&design, &parts, &opts).map_err(check_error)?;
     if args.json {
@@ -127,13 +150,5 @@ pub fn run(args: CheckArgs) -> Result<(), CliError> {
     } else {
         print!("{}", format_table(&report));
     }
-    if args.strict && !report.all_pass {
-        let names: Vec<&str> = report.failed().map(|c| c.name.as_str()).collect();
-        return Err(CliError::Strict(format!(
-            "{} design checks failed: {}",
-            names.len(),
-            names.join(", ")
-        )));
-    }
-    Ok(())
+    args.checks.verdict(&report)
 }
