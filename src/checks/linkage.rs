@@ -548,33 +548,40 @@ mod tests {
 
     #[test]
     fn reference_linkages_report_what_the_layout_gives() {
-        // Numbers pinned from the reference layout (issue 4 report): the
-        // pitch rod needs 50.1° of servo at +45° and passes through the
-        // pitch axis (dead point) near -41.8°; the yaw rod, 20.7 mm off the
-        // yaw axis on an 8.9 mm horn, runs at a ratio over 2.3 and toggles
-        // near 24.5°.
+        // Numbers pinned from the reference layout. Pitch: the lever stands
+        // straight above the pitch axis, perpendicular to the rod at neutral,
+        // at 0.8 horn radii (servo travel 40° over the 50° sized range), so
+        // the four-bar is near linear: 34.5° of servo for ±45° of joint, the
+        // rod never closer than 43.8° to the lever arm, no toggle. Yaw: the
+        // rod runs 20.7 mm off the yaw axis on an 8.9 mm horn, at a ratio
+        // over 2.3, and toggles near 24.5°.
         let (d, p) = crate::checks::test_support::reference();
         let opts = CheckOptions::default();
         let pitch = check_linkage(&p.rods[0], 45.0, &opts);
         assert_eq!(pitch.map.axis, JointAxis::Pitch);
-        let travel = &pitch.results[0];
+        let [travel, transmission, toggles] =
+            [&pitch.results[0], &pitch.results[1], &pitch.results[2]];
         assert!(
-            !travel.pass && (travel.value - 50.12).abs() < 0.05,
+            travel.pass && (travel.value - 34.49).abs() < 0.05,
             "{travel:?}"
         );
         assert_eq!(travel.limit, d.servo.travel_deg);
+        assert!(
+            transmission.pass && (transmission.value - 43.82).abs() < 0.05,
+            "{transmission:?}"
+        );
+        assert!(
+            toggles.pass && pitch.singular_points.is_empty(),
+            "{:?}",
+            pitch.singular_points
+        );
         // At neutral the rod is horizontal and the horn vertical: the ratio is
         // the rod height above the pitch axis over the horn radius.
         let r0 = p.rods[0].lever_point_mm.z / p.rods[0].horn_radius_mm;
         assert!((pitch.map.ratio(0.0).unwrap() - r0).abs() < 1e-9);
-        let dead = pitch
-            .singular_points
-            .iter()
-            .find(|s| s.kind == "dead_point")
-            .unwrap();
-        assert!((dead.joint_deg + 41.75).abs() < 0.3, "{dead:?}");
+        assert!((r0 - 0.8).abs() < 1e-9, "ratio {r0}");
         assert!(
-            pitch.covered_range_deg[0] > -42.0 && pitch.covered_range_deg[1] < 39.0,
+            pitch.covered_range_deg[0] < -50.0 && pitch.covered_range_deg[1] > 50.0,
             "{:?}",
             pitch.covered_range_deg
         );
@@ -585,13 +592,6 @@ mod tests {
             .singular_points
             .iter()
             .any(|s| s.kind == "toggle" && (s.joint_deg - 24.5).abs() < 0.6));
-        // Over a range the pitch servo covers, without the dead point, pitch passes travel and toggles.
-        let small = check_linkage(&p.rods[0], 30.0, &opts);
-        assert!(
-            small.results[0].pass && small.results[2].pass,
-            "{:?}",
-            small.results
-        );
     }
 
     #[test]

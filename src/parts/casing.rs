@@ -1,7 +1,9 @@
 //! The two casing halves, built like a drawing: body block, then one
 //! feature per line. Dimensions come from the [`Layout`].
 
-use super::layout::{BoxPlan, HolePlan, Layout, ServoPlan, TAP_DRILL_0_80_MM};
+use super::layout::{
+    BoxPlan, HolePlan, Layout, ServoPlan, LEVER_BOSS_RADIUS_MM, TAP_DRILL_0_80_MM,
+};
 use super::model::{Feature, FeatureKind, Part, PartKind, PartingDirection};
 use crate::design::ResolvedDesign;
 use crate::geometry::{
@@ -13,8 +15,6 @@ use nalgebra::{Point3, Vector3};
 /// Overshoot of a cutting tool past the face it cuts through, mm, so the
 /// boolean never meets a coincident face.
 const OVERSHOOT_MM: f64 = 1.0;
-/// Lever boss radius around its ball-stud hole, mm.
-const LEVER_BOSS_RADIUS_MM: f64 = 2.6;
 
 pub(super) fn block(b: &BoxPlan) -> Result<Mesh, GeometryError> {
     cuboid(
@@ -126,8 +126,10 @@ fn lug_bands(l: &Layout) -> [[f64; 2]; 2] {
 /// The boss on a side wall that carries a push-rod's ball stud, and its hole.
 fn lever_boss(l: &Layout, p: [f64; 3]) -> Result<(Mesh, HolePlan), GeometryError> {
     let side = p[1].signum();
-    let wall = side * (0.5 * l.width - OVERSHOOT_MM);
     let face = side * (l.y_rod.abs() - 3.0);
+    // As deep across as the bracket (and into the side wall): never a stub
+    // thinner than a wall.
+    let wall = face - side * (l.wall + 0.3);
     let boss = cylinder_between(
         Axis::Y,
         Point3::from(p),
@@ -142,6 +144,21 @@ fn lever_boss(l: &Layout, p: [f64; 3]) -> Result<(Mesh, HolePlan), GeometryError
         diameter: TAP_DRILL_0_80_MM,
     };
     Ok((boss, hole))
+}
+
+/// The arm of casing 1 that carries the pitch lever boss forward from the
+/// body to straight above the pitch axis: a plate in the rod's side, as thick
+/// as a wall across (so the mold can be milled around it) and a little
+/// thinner than the boss up and down (no tangent faces for the boolean).
+fn lever_bracket(l: &Layout, p: [f64; 3]) -> Result<Mesh, GeometryError> {
+    let side = p[1].signum();
+    let face = side * (l.y_rod.abs() - 3.0);
+    let inner = face - side * (l.wall + 0.3);
+    let h = LEVER_BOSS_RADIUS_MM - 0.3;
+    cuboid(
+        Point3::new(-l.d1 - OVERSHOOT_MM, inner.min(face), p[2] - h),
+        Point3::new(p[0], inner.max(face), p[2] + h),
+    )
 }
 
 fn servo_cuts(s: &ServoPlan, l: &Layout) -> Result<Vec<Mesh>, GeometryError> {
@@ -180,6 +197,7 @@ pub(super) fn casing_1(l: &Layout, d: &ResolvedDesign) -> Result<Part, GeometryE
         body(l, l.tail_x, -l.d1, d)?,
         lug(l, Axis::Y, bands[0], -l.d1 - OVERSHOOT_MM)?,
         lug(l, Axis::Y, bands[1], -l.d1 - OVERSHOOT_MM)?,
+        lever_bracket(l, l.lever_pitch)?,
         lever,
         cylinder_between(
             Axis::X,

@@ -42,9 +42,8 @@ const BOSS_LENGTH_MM: f64 = 4.0;
 const SOCKET_CLEARANCE_MM: f64 = 0.2;
 /// Extra joint range, degrees, the yoke is sized for beyond the required range.
 const RANGE_MARGIN_DEG: f64 = 5.0;
-/// Fraction of the servo-travel-to-joint-range ratio used for the pitch
-/// linkage at neutral, leaving room for the four-bar's non-linearity.
-const RATIO_MARGIN: f64 = 0.9;
+/// Radius of the boss that carries a lever point's ball stud, mm.
+pub const LEVER_BOSS_RADIUS_MM: f64 = 2.6;
 
 /// An axis-aligned box given by its ranges, mm.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -246,12 +245,18 @@ fn servo_plan(
             z: body.z,
         },
     ];
-    // Screws go through the ear towards the case bottom into the casing.
-    let ear_face = if side > 0.0 { ear_y[1] } else { ear_y[0] };
+    // Screws go through the ear towards the case bottom into the casing: the
+    // hole starts at the slot face behind the ear (its overshoot runs back
+    // into the open slot, leaving no blind void).
+    let ear_face = if side > 0.0 {
+        ear_y[0] - c
+    } else {
+        ear_y[1] + c
+    };
     let holes = [x0 - 0.5 * over, x0 + len + 0.5 * over].map(|x| HolePlan {
         mouth: [x, ear_face, z_shaft],
         axis: 1,
-        depth: -side * (s.ear_thickness_mm + MOUNT_HOLE_DEPTH_MM),
+        depth: -side * MOUNT_HOLE_DEPTH_MM,
         diameter: TAP_DRILL_0_80_MM,
     });
     // The shaft sits at the case end nearer the joint.
@@ -306,7 +311,11 @@ pub fn layout(d: &ResolvedDesign) -> Layout {
     // --- Linkage height: lever arm about the pitch axis = ratio × horn radius,
     // with the ratio kept under servo travel / joint range.
     let horn_r = s.horn_radius_mm;
-    let ratio = (RATIO_MARGIN * s.travel_deg / max_deg).min(1.0);
+    // The pitch lever stands straight above the pitch axis, perpendicular to
+    // the rod at neutral, so the four-bar is close to linear: servo travel
+    // over the required range (with its margin) gives the most joint torque
+    // per servo torque that still reaches the range.
+    let ratio = (s.travel_deg / max_deg).min(1.0);
     let z_rod = ratio * horn_r;
     let z_shaft = z_rod - horn_r; // horn points up at neutral
     let floor_top = z_shaft - 0.5 * s_wid - c;
@@ -364,12 +373,12 @@ pub fn layout(d: &ResolvedDesign) -> Layout {
     // Board screws go through the board face into the wall behind it (+x).
     let board_holes = [-0.3, 0.3].map(|f| HolePlan {
         mouth: [
-            board.x[0],
+            board_x[1],
             f * d.board.body_mm[1],
             board.z[0] + 0.75 * d.board.body_mm[0],
         ],
         axis: 0,
-        depth: board_x[1] - board.x[0] + 0.8 * t,
+        depth: 0.8 * t,
         diameter: TAP_DRILL_0_80_MM,
     });
     let switch_mid = board_mid;
@@ -383,8 +392,11 @@ pub fn layout(d: &ResolvedDesign) -> Layout {
     };
     let y_rod = servo_pitch.shaft[1];
     // Lever points sit just across the joint on the other half, in the rod plane.
-    let lever_pitch = [-d1 - 0.5 * t, y_rod, z_rod];
-    let lever_yaw = [d2 + 0.5 * t, -y_rod, z_rod];
+    // The pitch lever point stands on a bracket of casing 1 straight above
+    // the pitch axis; the yaw lever point sits on casing 2's side wall, its
+    // boss inside the end face.
+    let lever_pitch = [0.0, y_rod, z_rod];
+    let lever_yaw = [d2 + LEVER_BOSS_RADIUS_MM + 0.5, -y_rod, z_rod];
     Layout {
         clearance: c,
         wall: t,
