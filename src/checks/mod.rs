@@ -243,26 +243,75 @@ pub fn run_all(
             )
         })
         .collect();
-    let rom = range_of_motion::check_range_of_motion(design, parts, opts)?;
-    checks.extend(rom.results.iter().cloned());
-    for l in &linkages {
-        checks.extend(l.results.iter().cloned());
-    }
+    // The range-of-motion sweep is the longest check and shares nothing
+    // mutable with the others: run it on a second core meanwhile.
+    std::thread::scope(|scope| {
+        let rom = scope.spawn(|| range_of_motion::check_range_of_motion(design, parts, opts));
+        let rest = run_static_checks(design, parts, opts);
+        let rom = rom
+            .join()
+            .unwrap_or_else(|panic| std::panic::resume_unwind(panic))?;
+        let (section, walls, moldability, machinability) = rest?;
+        checks.extend(rom.results.iter().cloned());
+        finish(
+            checks,
+            linkages,
+            rom,
+            section,
+            walls,
+            moldability,
+            machinability,
+            opts,
+        )
+    })
+}
+
+type StaticChecks = (
+    cross_section::CrossSection,
+    walls::WallsReport,
+    Vec<moldability::MoldabilityReport>,
+    Vec<machinability::MachinabilityReport>,
+);
+
+/// The checks of the neutral pose: section, walls, moldability, cutter reach.
+fn run_static_checks(
+    design: &ResolvedDesign,
+    parts: &ModuleParts,
+    opts: &CheckOptions,
+) -> Result<StaticChecks, CheckError> {
     let section = cross_section::check_cross_section(parts, opts)?;
-    checks.extend(section.results.iter().cloned());
     let walls = walls::check_walls(design, parts)?;
-    checks.extend(walls.results.iter().cloned());
     let moldability: Vec<_> = [&parts.casing_1, &parts.casing_2]
         .into_iter()
         .map(moldability::check_moldability)
         .collect();
-    for m in &moldability {
-        checks.push(m.result.clone());
-    }
     let machinability: Vec<_> = [&parts.casing_1, &parts.casing_2]
         .into_iter()
         .flat_map(|p| machinability::check_machinability(p, design.cutter_diameter_mm, opts))
         .collect();
+    Ok((section, walls, moldability, machinability))
+}
+
+/// Collects every result in the fixed order and builds the report.
+#[allow(clippy::too_many_arguments)]
+fn finish(
+    mut checks: Vec<CheckResult>,
+    linkages: Vec<linkage::LinkageReport>,
+    rom: range_of_motion::RangeOfMotion,
+    section: cross_section::CrossSection,
+    walls: walls::WallsReport,
+    moldability: Vec<moldability::MoldabilityReport>,
+    machinability: Vec<machinability::MachinabilityReport>,
+    opts: &CheckOptions,
+) -> Result<CheckReport, CheckError> {
+    for l in &linkages {
+        checks.extend(l.results.iter().cloned());
+    }
+    checks.extend(section.results.iter().cloned());
+    checks.extend(walls.results.iter().cloned());
+    for m in &moldability {
+        checks.push(m.result.clone());
+    }
     for m in &machinability {
         checks.push(m.result.clone());
     }
