@@ -9,6 +9,7 @@
 mod build;
 mod catalog;
 mod design_flags;
+mod gait;
 
 pub use design_flags::DesignFlags;
 
@@ -30,6 +31,8 @@ pub enum Command {
     Build(build::BuildArgs),
     /// List or show catalog entries.
     Catalog(catalog::CatalogArgs),
+    /// Optimise (or evaluate) the rectilinear gait: torques, effort, speed.
+    Gait(gait::GaitArgs),
 }
 
 /// A failure with its exit code; the message is printed once, prefixed
@@ -83,6 +86,7 @@ pub fn run(cli: Cli) -> i32 {
     let result = match cli.command {
         Command::Build(args) => build::run(args),
         Command::Catalog(args) => catalog::run(args),
+        Command::Gait(args) => gait::run(args),
     };
     match result {
         Ok(()) => 0,

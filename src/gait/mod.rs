@@ -1,1 +1,208 @@
-//! Stage: gait (being written).
+//! Stage: gait. The planar rectilinear-gait model of `shared/spec/gait-model.md`
+//! and its minimum-effort optimiser.
+//!
+//! ## Purpose and design
+//! Given a link's mass, length and inertia ([`LinkParams`]), the joint range
+//! and the gait parameters ([`GaitParams`]), this stage computes the joint
+//! torques of every step of the gait and finds the trajectories that
+//! minimise effort. Plain data in, plain data out; no global state.
+//!
+//! | file | computes |
+//! |---|---|
+//! | [`bspline`] | clamped cubic B-spline trajectories and their basis derivatives |
+//! | [`steps`] | the N − 1 steps of an N-link gait: mechanisms, joint maps, boundary angles |
+//! | [`kinematics`] | link angles, passive joints, joint and centroid motion |
+//! | [`newton_euler`] | open-chain torques by recursive Newton–Euler |
+//! | [`closed_chain`] | the M1/M2/M3 per-sample linear systems |
+//! | [`effort`] | the spec's discrete effort and its torque derivative |
+//! | [`step_model`] | one step as a function of its control points |
+//! | [`gradient`] | the exact gradient through the linear solves |
+//! | [`lbfgs`], [`optimise`] | projected L-BFGS and the augmented Lagrangian |
+//! | [`gait_run`] | the whole gait: optimise or evaluate, totals |
+//!
+//! ## Units
+//! SI throughout: kg, m, kg·m², rad, s, N, N·m; effort in N²·m²·s. Angles
+//! are radians inside the library; the CLI takes degrees.
+//!
+//! ## Sources
+//! Equations: gait-model.md; recursive Newton–Euler after Craig,
+//! *Introduction to Robotics* (3rd ed., §6.5); B-splines after Piegl &
+//! Tiller, *The NURBS Book* (ch. 2); optimisation after Nocedal & Wright,
+//! *Numerical Optimization* (2nd ed.: L-BFGS §7.2, backtracking §3.1,
+//! augmented Lagrangian §17.3–17.4).
+
+pub mod bspline;
+pub mod closed_chain;
+pub mod constraints;
+pub mod dual;
+pub mod effort;
+pub mod error;
+pub mod gait_run;
+pub mod gradient;
+pub mod kinematics;
+pub mod lbfgs;
+pub mod lu;
+pub mod newton_euler;
+pub mod optimise;
+pub mod step_model;
+pub mod steps;
+
+pub use constraints::{ConstraintKind, Violation};
+pub use error::GaitError;
+pub use gait_run::{evaluate_gait, optimise_gait, GaitResult, Step1Choice, StepOutcome};
+pub use optimise::{optimise_step, OptimiseOptions, Optimised, StartKind};
+pub use step_model::{StepModel, StepResult};
+pub use steps::{gait_steps, Mechanism, StepPlan};
+
+use serde::Serialize;
+
+/// Gravitational acceleration, m/s² (the spec's g).
+pub const GRAVITY_M_S2: f64 = 9.81;
+
+/// Mass properties of one link (the rigid body between two joint axes).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct LinkParams {
+    /// Mass, kg.
+    pub mass_kg: f64,
+    /// Joint-to-joint length, m.
+    pub length_m: f64,
+    /// Centroidal moment of inertia about the pitch axis, kg·m².
+    pub izz_kg_m2: f64,
+}
+
+impl LinkParams {
+    /// A thin rod: I = m l² / 12.
+    pub fn thin_rod(mass_kg: f64, length_m: f64) -> Self {
+        LinkParams {
+            mass_kg,
+            length_m,
+            izz_kg_m2: mass_kg * length_m * length_m / 12.0,
+        }
+    }
+}
+
+/// Parameters of the whole gait.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct GaitParams {
+    /// Every link (all identical).
+    pub link: LinkParams,
+    /// Number of links N (N − 1 steps).
+    pub link_count: usize,
+    /// Gait angle α, rad.
+    pub gait_angle_rad: f64,
+    /// Step time t_s, s.
+    pub step_time_s: f64,
+    /// Coulomb coefficient at the sliding contact.
+    pub mu: f64,
+    /// Mechanical joint range ±θ_max, rad.
+    pub joint_range_rad: f64,
+    /// Samples per step M (M − 1 intervals).
+    pub samples: usize,
+}
+
+/// Allowed link counts.
+pub const LINK_COUNT_RANGE: std::ops::RangeInclusive<usize> = 5..=20;
+/// Allowed samples per step.
+pub const SAMPLES_RANGE: std::ops::RangeInclusive<usize> = 3..=2001;
+
+impl GaitParams {
+    /// The spec's reference case: l = 0.14 m, m = 0.015 kg, thin rod, μ = 0.4,
+    /// α = 45°, t_s = 1 s, 21 samples, 6 links, joint range 45°.
+    pub fn reference() -> Self {
+        GaitParams {
+            link: LinkParams::thin_rod(0.015, 0.14),
+            link_count: 6,
+            gait_angle_rad: 45f64.to_radians(),
+            step_time_s: 1.0,
+            mu: 0.4,
+            joint_range_rad: 45f64.to_radians(),
+            samples: 21,
+        }
+    }
+
+    /// Checks every parameter; the error names the field, value and what is
+    /// allowed (field names as the CLI flags, angles in degrees).
+    pub fn validate(&self) -> Result<(), GaitError> {
+        let positive = |field: &str, v: f64, unit: &str| {
+            if v.is_finite() && v > 0.0 {
+                Ok(())
+            } else {
+                Err(GaitError::bad(
+                    field,
+                    v,
+                    &format!("a finite number above 0 {unit}"),
+                ))
+            }
+        };
+        positive("link-mass", self.link.mass_kg, "kg")?;
+        positive("link-length", self.link.length_m, "m")?;
+        positive("link-inertia", self.link.izz_kg_m2, "kg·m²")?;
+        positive("step-time", self.step_time_s, "s")?;
+        if !LINK_COUNT_RANGE.contains(&self.link_count) {
+            return Err(GaitError::bad(
+                "links",
+                self.link_count,
+                "an integer from 5 to 20",
+            ));
+        }
+        let alpha_deg = self.gait_angle_rad.to_degrees();
+        if !(alpha_deg.is_finite() && alpha_deg > 0.0 && alpha_deg < 90.0) {
+            return Err(GaitError::bad(
+                "gait-angle",
+                fmt_deg(alpha_deg),
+                "degrees strictly between 0 and 90",
+            ));
+        }
+        if !(self.mu.is_finite() && self.mu >= 0.0) {
+            return Err(GaitError::bad(
+                "mu",
+                self.mu,
+                "a finite number at or above 0",
+            ));
+        }
+        let range_deg = self.joint_range_rad.to_degrees();
+        if !(range_deg.is_finite()
+            && self.joint_range_rad >= self.gait_angle_rad
+            && range_deg < 180.0)
+        {
+            return Err(GaitError::bad(
+                "joint-range",
+                fmt_deg(range_deg),
+                &format!(
+                    "degrees at or above the gait angle ({}) and below 180",
+                    fmt_deg(alpha_deg)
+                ),
+            ));
+        }
+        if !SAMPLES_RANGE.contains(&self.samples) {
+            return Err(GaitError::bad(
+                "samples",
+                self.samples,
+                "an integer from 3 to 2001",
+            ));
+        }
+        Ok(())
+    }
+
+    /// Advance per cycle Δx = 2 l (1 − cos α), m.
+    pub fn advance_m(&self) -> f64 {
+        2.0 * self.link.length_m * (1.0 - self.gait_angle_rad.cos())
+    }
+
+    /// Cycle time (N − 1) t_s, s.
+    pub fn cycle_time_s(&self) -> f64 {
+        (self.link_count - 1) as f64 * self.step_time_s
+    }
+
+    /// Mean gait speed v = Δx / ((N − 1) t_s), m/s.
+    pub fn speed_m_s(&self) -> f64 {
+        self.advance_m() / self.cycle_time_s()
+    }
+}
+
+fn fmt_deg(v: f64) -> String {
+    format!("{v}°")
+}
+
+#[cfg(test)]
+mod tests;

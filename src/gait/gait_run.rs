@@ -1,0 +1,237 @@
+//! The whole gait: every requested step optimised (or evaluated from given
+//! controls), step 1 as the closed M1, the open M1, or the cheaper of both;
+//! and the cycle totals (effort, advance Δx = 2 l (1 − cos α), speed
+//! v = Δx / ((N − 1) t_s)).
+
+use super::bspline::CONTROL_COUNT;
+use super::error::GaitError;
+use super::optimise::{optimise_step, OptimiseOptions, Optimised};
+use super::step_model::{StepModel, StepResult};
+use super::steps::{gait_steps, Mechanism, StepPlan};
+use super::GaitParams;
+use serde::Serialize;
+
+/// How step 1 is actuated.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Step1Choice {
+    /// Lifted clear, all three joints driven.
+    Open,
+    /// Tip sliding, two joints driven.
+    Closed,
+    /// Both computed, the cheaper feasible one kept.
+    Best,
+}
+
+/// One step's outcome.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct StepOutcome {
+    /// The evaluated trajectories.
+    pub result: StepResult,
+    /// How the optimiser got there (`None` when controls were given).
+    pub optimisation: Option<Optimised>,
+    /// For step 1 under `Best`: effort of each variant, N²·m²·s.
+    pub alternatives: Vec<(Mechanism, Option<f64>)>,
+}
+
+/// The gait's outcome.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct GaitResult {
+    /// The parameters used.
+    pub params: GaitParams,
+    /// The steps computed, in step order.
+    pub steps: Vec<StepOutcome>,
+    /// Sum of the computed steps' efforts, N²·m²·s (`None` if any is undefined).
+    pub total_effort_n2m2s: Option<f64>,
+    /// Advance per cycle, m.
+    pub advance_m: f64,
+    /// Cycle time, s.
+    pub cycle_time_s: f64,
+    /// Mean speed, m/s.
+    pub speed_m_s: f64,
+    /// Whether every computed step satisfies every constraint.
+    pub feasible: bool,
+}
+
+fn plans(params: &GaitParams, steps: &[usize]) -> Result<Vec<StepPlan>, GaitError> {
+    let all = gait_steps(params.link_count, params.gait_angle_rad);
+    if steps.is_empty() {
+        return Ok(all);
+    }
+    steps
+        .iter()
+        .map(|&s| {
+            all.get(s.wrapping_sub(1)).cloned().ok_or_else(|| {
+                GaitError::bad("steps", s, &format!("step numbers from 1 to {}", all.len()))
+            })
+        })
+        .collect()
+}
+
+fn totals(params: GaitParams, steps: Vec<StepOutcome>) -> GaitResult {
+    let total = steps
+        .iter()
+        .map(|s| s.result.effort_n2m2s)
+        .sum::<Option<f64>>();
+    let feasible = steps.iter().all(|s| s.result.feasible());
+    GaitResult {
+        params,
+        steps,
+        total_effort_n2m2s: total,
+        advance_m: params.advance_m(),
+        cycle_time_s: params.cycle_time_s(),
+        speed_m_s: params.speed_m_s(),
+        feasible,
+    }
+}
+
+/// Optimises the requested steps (all if `steps` is empty, 1-based).
+pub fn optimise_gait(
+    params: &GaitParams,
+    steps: &[usize],
+    step1: Step1Choice,
+    opts: &OptimiseOptions,
+) -> Result<GaitResult, GaitError> {
+    params.validate()?;
+    let mut out = Vec::new();
+    for plan in plans(params, steps)? {
+        let first = plan.step == 1;
+        let variants: Vec<Mechanism> = match (first, step1) {
+            (true, Step1Choice::Open) => vec![Mechanism::M1Open],
+            (true, Step1Choice::Best) => vec![Mechanism::M1, Mechanism::M1Open],
+            _ => vec![plan.mechanism],
+        };
+        let mut runs: Vec<Optimised> = variants
+            .iter()
+            .map(|&m| optimise_step(&StepModel::new(plan.with_mechanism(m), *params), opts))
+            .collect();
+        let alternatives = if variants.len() > 1 {
+            variants
+                .iter()
+                .zip(&runs)
+                .map(|(&m, r)| (m, r.effort_end_n2m2s))
+                .collect()
+        } else {
+            Vec::new()
+        };
+        let best = (0..runs.len())
+            .min_by(|&a, &b| rank(&runs[a]).total_cmp(&rank(&runs[b])))
+            .unwrap_or(0);
+        let chosen = runs.swap_remove(best);
+        out.push(StepOutcome {
+            result: chosen.result.clone(),
+            optimisation: Some(chosen),
+            alternatives,
+        });
+    }
+    Ok(totals(*params, out))
+}
+
+/// Feasible results first, then lower effort.
+fn rank(r: &Optimised) -> f64 {
+    let e = r.effort_end_n2m2s.unwrap_or(f64::INFINITY);
+    if r.constraints_satisfied {
+        e
+    } else {
+        1e300 + e.min(1e300)
+    }
+}
+
+/// Given trajectories of one step: its number and its control rows (rad).
+#[derive(Debug, Clone, PartialEq)]
+pub struct StepControls {
+    /// 1-based step number.
+    pub step: usize,
+    /// One row of seven control points per driven joint, local joint order.
+    pub controls: Vec<[f64; CONTROL_COUNT]>,
+}
+
+/// How far a row's repeated end points may sit from the step's boundary
+/// angle, rad (room for decimals written by hand).
+pub const BOUNDARY_TOL_RAD: f64 = 1e-6;
+
+/// Evaluates given trajectories. Step 1 with two rows is the closed M1,
+/// with three the open one. Rows whose ends do not match the boundary
+/// angles are rejected; infeasible trajectories are evaluated and flagged.
+pub fn evaluate_gait(
+    params: &GaitParams,
+    given: &[StepControls],
+    step1: Step1Choice,
+) -> Result<GaitResult, GaitError> {
+    params.validate()?;
+    let all = gait_steps(params.link_count, params.gait_angle_rad);
+    let mut out = Vec::new();
+    for (index, sc) in given.iter().enumerate() {
+        let at = |s: &str| format!("steps[{index}]{s}");
+        let Some(plan) = all.get(sc.step.wrapping_sub(1)) else {
+            return Err(GaitError::Controls {
+                location: at(".step"),
+                reason: format!("{} is not a step; allowed 1 to {}", sc.step, all.len()),
+            });
+        };
+        let mechanism = match (plan.step, sc.controls.len(), step1) {
+            (1, 2, Step1Choice::Closed | Step1Choice::Best) => Mechanism::M1,
+            (1, 3, Step1Choice::Open | Step1Choice::Best) => Mechanism::M1Open,
+            (1, n, choice) => {
+                let allowed = match choice {
+                    Step1Choice::Closed => "2 rows (closed M1)",
+                    Step1Choice::Open => "3 rows (open M1)",
+                    Step1Choice::Best => "2 rows (closed M1) or 3 rows (open M1)",
+                };
+                return Err(GaitError::Controls {
+                    location: at(".controls"),
+                    reason: format!("{n} rows; allowed {allowed}"),
+                });
+            }
+            (_, n, _) if n != plan.mechanism.driven_joints() => {
+                return Err(GaitError::Controls {
+                    location: at(".controls"),
+                    reason: format!(
+                        "{n} rows; step {} ({}) drives {} joints",
+                        plan.step,
+                        plan.mechanism.name(),
+                        plan.mechanism.driven_joints()
+                    ),
+                });
+            }
+            _ => plan.mechanism,
+        };
+        check_ends(plan, &sc.controls, &at)?;
+        let model = StepModel::new(plan.with_mechanism(mechanism), *params);
+        let result = model.evaluate(&StepModel::params_from_rows(&sc.controls));
+        out.push(StepOutcome {
+            result,
+            optimisation: None,
+            alternatives: Vec::new(),
+        });
+    }
+    Ok(totals(*params, out))
+}
+
+fn check_ends(
+    plan: &StepPlan,
+    rows: &[[f64; CONTROL_COUNT]],
+    at: &dyn Fn(&str) -> String,
+) -> Result<(), GaitError> {
+    for (j, row) in rows.iter().enumerate() {
+        let ends = [
+            (0, plan.start_rad[j], "start"),
+            (1, plan.start_rad[j], "start"),
+            (5, plan.end_rad[j], "end"),
+            (6, plan.end_rad[j], "end"),
+        ];
+        for (k, want, which) in ends {
+            if !((row[k] - want).abs() <= BOUNDARY_TOL_RAD) {
+                return Err(GaitError::Controls {
+                    location: at(&format!(".controls[{j}][{k}]")),
+                    reason: format!(
+                        "{} rad does not match the step's {which} angle {want} rad of local joint {}; allowed within {BOUNDARY_TOL_RAD} rad",
+                        row[k],
+                        j + 1
+                    ),
+                });
+            }
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,293 @@
+//! Minimum-effort trajectories of one step: bounds on the control points by
+//! projection, the sampled inequality constraints (joint range, ground
+//! clearance, normal force) by an augmented Lagrangian, each subproblem
+//! solved by projected L-BFGS with the exact gradient.
+//!
+//! Augmented Lagrangian for c_i(p) ≤ 0 (Nocedal & Wright, *Numerical
+//! Optimization*, 2nd ed., §17.4, the bound-constrained formulation of
+//! Alg. 17.4, with the inequality term of eq. 17.65, Powell–Hestenes–
+//! Rockafellar form):
+//!
+//!   L(p; λ, ρ) = J(p)/J₀ + Σ_i ψ(c_i, λ_i, ρ),
+//!   ψ = λ c + ½ ρ c²  if λ + ρ c > 0,  else −λ² / (2ρ),
+//!
+//! multipliers updated λ_i ← max(0, λ_i + ρ c_i), ρ ×10 whenever the worst
+//! violation did not fall to a quarter of the previous one.
+//!
+//! Start: the straight-line guess if it satisfies every constraint;
+//! otherwise a feasible start is searched for by minimising ½ Σ max(0, c_i)²
+//! under the same bounds (phase one). Undefined points (the tip cannot
+//! reach the ground) are treated as infinitely bad by the line search.
+//!
+//! Coulomb friction makes the effort jump wherever the sliding velocity of
+//! a sample changes sign (the spec's sign(v) convention). The objective is
+//! smooth between such switches, with an exact gradient there; a line
+//! search that runs into a switch that raises the effort backs off and the
+//! subproblem ends as stalled (see [`super::lbfgs`]). The result is a local
+//! minimum of the piecewise-smooth effort, always evaluated with the true
+//! model. (Holding the signs fixed per subproblem was tried and gave worse
+//! true efforts.)
+
+use super::lbfgs::{Objective, ProjectedLbfgs};
+use super::step_model::{StepModel, StepResult};
+use serde::Serialize;
+
+/// How the optimiser started.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum StartKind {
+    /// From the straight-line guess, which was feasible.
+    StraightLine,
+    /// From a feasible point found by the phase-one search (the straight
+    /// line was not feasible).
+    Searched,
+    /// The phase-one search found no feasible point; the augmented
+    /// Lagrangian started from its best attempt.
+    SearchFailed,
+}
+
+/// Settings. Defaults: 30 outer iterations, ρ₀ = 10, scaled constraint
+/// tolerance 1e-9, inner [`ProjectedLbfgs::default`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct OptimiseOptions {
+    /// Outer (multiplier) iterations.
+    pub max_outer: usize,
+    /// Initial penalty ρ₀.
+    pub rho0: f64,
+    /// Largest scaled violation counted as satisfied.
+    pub feasibility_tol: f64,
+    /// Inner solver.
+    pub inner: ProjectedLbfgs,
+}
+
+impl Default for OptimiseOptions {
+    fn default() -> Self {
+        OptimiseOptions {
+            max_outer: 30,
+            rho0: 10.0,
+            feasibility_tol: 1e-9,
+            inner: ProjectedLbfgs::default(),
+        }
+    }
+}
+
+/// The outcome of optimising one step.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Optimised {
+    /// How it started.
+    pub start: StartKind,
+    /// Effort at the straight-line guess, N²·m²·s (`None` if undefined there).
+    pub effort_straight_n2m2s: Option<f64>,
+    /// Effort at the (possibly searched) start, N²·m²·s.
+    pub effort_start_n2m2s: Option<f64>,
+    /// Effort at the result, N²·m²·s.
+    pub effort_end_n2m2s: Option<f64>,
+    /// Inner L-BFGS iterations, summed over all subproblems.
+    pub iterations: usize,
+    /// Outer augmented-Lagrangian iterations.
+    pub outer_iterations: usize,
+    /// Objective and gradient evaluations.
+    pub evaluations: usize,
+    /// Whether the result satisfies every constraint (report tolerances).
+    pub constraints_satisfied: bool,
+    /// The free control points found, rad.
+    #[serde(skip)]
+    pub params: Vec<f64>,
+    /// The full evaluation of the result.
+    #[serde(skip)]
+    pub result: StepResult,
+}
+
+/// The augmented Lagrangian (or, with `phase_one`, the violation measure).
+struct Lagrangian<'a> {
+    model: &'a StepModel,
+    lambda: Vec<f64>,
+    rho: f64,
+    effort_scale: f64,
+    phase_one: bool,
+    evaluations: usize,
+}
+
+impl Objective for Lagrangian<'_> {
+    fn value_gradient(&mut self, p: &[f64]) -> Option<(f64, Vec<f64>)> {
+        self.evaluations += 1;
+        let fw = self.model.forward(p).ok()?;
+        let n = fw.constraints.len();
+        if self.lambda.len() != n {
+            self.lambda = vec![0.0; n];
+        }
+        let mut weights = vec![0.0; n];
+        let mut value = 0.0;
+        for (i, c) in fw.constraints.iter().enumerate() {
+            if self.phase_one {
+                // Interior samples aim a little inside (the end samples are
+                // fixed by the boundary angles and cannot move).
+                let interior = c.sample > 0 && c.sample + 1 < self.model.params.samples;
+                let v = (c.value + if interior { PHASE_ONE_MARGIN } else { 0.0 }).max(0.0);
+                value += 0.5 * v * v;
+                weights[i] = v;
+            } else {
+                let (l, r) = (self.lambda[i], self.rho);
+                if l + r * c.value > 0.0 {
+                    value += l * c.value + 0.5 * r * c.value * c.value;
+                    weights[i] = l + r * c.value;
+                } else {
+                    value -= l * l / (2.0 * r);
+                }
+            }
+        }
+        let effort_weight = if self.phase_one {
+            0.0
+        } else {
+            1.0 / self.effort_scale
+        };
+        value += effort_weight * fw.effort;
+        Some((value, self.model.gradient(&fw, effort_weight, &weights)))
+    }
+}
+
+/// How far inside the constraints phase one aims (scaled units: rad, or
+/// fractions of a link length, or of a link weight).
+const PHASE_ONE_MARGIN: f64 = 1e-4;
+
+/// Worst scaled violation at `p` (∞ where undefined).
+fn violation(model: &StepModel, p: &[f64]) -> f64 {
+    match model.forward(p) {
+        Ok(fw) => fw.constraints.iter().fold(0.0, |m, c| m.max(c.value)),
+        Err(_) => f64::INFINITY,
+    }
+}
+
+/// Minimises the effort of `model`'s step from the straight-line guess.
+pub fn optimise_step(model: &StepModel, opts: &OptimiseOptions) -> Optimised {
+    let (lo, hi) = model.bounds();
+    let straight = model.straight_line();
+    let effort_straight = model.effort(&straight);
+    let mut evaluations = 0;
+    let mut iterations = 0;
+    let (start, start_kind) = if violation(model, &straight) <= opts.feasibility_tol {
+        (straight.clone(), StartKind::StraightLine)
+    } else {
+        let (p, its, evals) = search_feasible_start(model, &straight, &lo, &hi, opts);
+        iterations += its;
+        evaluations += evals;
+        let kind = if violation(model, &p) <= opts.feasibility_tol {
+            StartKind::Searched
+        } else {
+            StartKind::SearchFailed
+        };
+        (p, kind)
+    };
+    let effort_start = model.effort(&start);
+    let mut al = Lagrangian {
+        model,
+        lambda: Vec::new(),
+        rho: opts.rho0,
+        effort_scale: effort_start.filter(|&e| e > 0.0).unwrap_or(1.0),
+        phase_one: false,
+        evaluations: 0,
+    };
+    let mut p = start.clone();
+    let mut outer = 0;
+    let mut previous = f64::INFINITY;
+    for _ in 0..opts.max_outer {
+        outer += 1;
+        let Some(run) = opts.inner.minimise(&mut al, &p, &lo, &hi) else {
+            break;
+        };
+        iterations += run.iterations;
+        p = run.x;
+        let Ok(fw) = model.forward(&p) else { break };
+        let worst = fw.constraints.iter().fold(0.0f64, |m, c| m.max(c.value));
+        for (l, c) in al.lambda.iter_mut().zip(&fw.constraints) {
+            *l = (*l + al.rho * c.value).max(0.0);
+        }
+        // Done when feasible and the subproblem converged or could not move
+        // (stalled at a friction switch).
+        if worst <= opts.feasibility_tol && (run.converged || run.iterations <= 1) {
+            break;
+        }
+        if worst > 0.25 * previous {
+            al.rho = (al.rho * 10.0).min(1e10);
+        }
+        previous = worst;
+    }
+    evaluations += al.evaluations;
+    let mut result = model.evaluate(&p);
+    // Never hand back something worse than a feasible start.
+    let start_result = model.evaluate(&start);
+    let worse = match (result.effort_n2m2s, start_result.effort_n2m2s) {
+        (Some(e), Some(s)) => e > s,
+        (None, Some(_)) => true,
+        _ => false,
+    };
+    if start_result.feasible() && (!result.feasible() || worse) {
+        result = start_result;
+        p = start;
+    }
+    Optimised {
+        start: start_kind,
+        effort_straight_n2m2s: effort_straight,
+        effort_start_n2m2s: effort_start,
+        effort_end_n2m2s: result.effort_n2m2s,
+        iterations,
+        outer_iterations: outer,
+        evaluations,
+        constraints_satisfied: result.feasible(),
+        params: p,
+        result,
+    }
+}
+
+/// Phase one: minimise ½ Σ max(0, c_i)² under the bounds. If the straight
+/// line is undefined, the free control points are pulled toward the start
+/// angles until a defined point is found. Returns (point, iterations,
+/// evaluations).
+fn search_feasible_start(
+    model: &StepModel,
+    straight: &[f64],
+    lo: &[f64],
+    hi: &[f64],
+    opts: &OptimiseOptions,
+) -> (Vec<f64>, usize, usize) {
+    let mut guess = straight.to_vec();
+    let flat = model.params_from_rows_start();
+    for k in 1..=10 {
+        if model.forward(&guess).is_ok() {
+            break;
+        }
+        let w = 1.0 - k as f64 / 10.0;
+        guess = straight
+            .iter()
+            .zip(&flat)
+            .map(|(s, f)| w * s + (1.0 - w) * f)
+            .collect();
+    }
+    let mut phase = Lagrangian {
+        model,
+        lambda: Vec::new(),
+        rho: 1.0,
+        effort_scale: 1.0,
+        phase_one: true,
+        evaluations: 0,
+    };
+    let inner = ProjectedLbfgs {
+        pg_tol: 1e-14,
+        f_tol: 0.0,
+        max_iters: 500,
+        ..opts.inner
+    };
+    match inner.minimise(&mut phase, &guess, lo, hi) {
+        Some(run) => (run.x, run.iterations, phase.evaluations),
+        None => (guess, 0, phase.evaluations),
+    }
+}
+
+impl StepModel {
+    /// Parameters that hold every driven joint at its start angle.
+    fn params_from_rows_start(&self) -> Vec<f64> {
+        (0..self.plan.mechanism.driven_joints())
+            .flat_map(|j| [self.plan.start_rad[j]; 3])
+            .collect()
+    }
+}

@@ -1,0 +1,494 @@
+//! One step as a function of its free control points: the forward pass
+//! (trajectories → kinematics → dynamics → effort and constraints) and the
+//! plain-data result of evaluating it.
+//!
+//! Parameters p are the free control points C1–C3 of each driven joint,
+//! joint-major: p = [C1¹, C2¹, C3¹, C1², …] (rad).
+
+use super::bspline::{self, Basis, CONTROL_COUNT, FIRST_FREE, FREE_COUNT};
+use super::closed_chain::{sliding_sign, ClosedChain};
+use super::constraints::{self, ConstraintKind, Sampled, Violation};
+use super::dual::{Dual, Real, MAX_PARAMS};
+use super::effort;
+use super::kinematics::{kinematics, Kin};
+use super::lu::{Lu, MAX_N};
+use super::newton_euler::open_chain;
+use super::steps::{Mechanism, StepPlan};
+use super::{GaitParams, GRAVITY_M_S2};
+use serde::Serialize;
+
+/// A step ready to be evaluated and optimised.
+#[derive(Debug, Clone)]
+pub struct StepModel {
+    /// The step.
+    pub plan: StepPlan,
+    /// The gait parameters.
+    pub params: GaitParams,
+    basis: Vec<Basis>,
+}
+
+/// Everything the gradient needs from a forward pass.
+#[derive(Debug, Clone)]
+pub(crate) struct Forward {
+    pub kin: Vec<Kin<Dual>>,
+    /// Closed chains: factorisation, solution and friction sign per sample.
+    pub lu: Vec<Lu>,
+    pub x: Vec<[f64; MAX_N]>,
+    pub sign: Vec<f64>,
+    /// Open chain: torques with their derivatives, per sample.
+    pub open_torque: Vec<[Dual; 3]>,
+    /// Open chain: force of the base on link 1, per sample, N.
+    pub open_base_force: Vec<[f64; 2]>,
+    /// Driven torques [joint][sample], N·m.
+    pub torque_nm: Vec<Vec<f64>>,
+    pub effort: f64,
+    pub constraints: Vec<Sampled>,
+}
+
+/// The result of evaluating a step's trajectories.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct StepResult {
+    /// 1-based step number.
+    pub step: usize,
+    /// Mechanism.
+    pub mechanism: Mechanism,
+    /// Whether the base is the tail.
+    pub mirrored: bool,
+    /// Global joint of each local joint.
+    pub global_joints: Vec<usize>,
+    /// Control points per driven joint, rad.
+    pub controls_rad: Vec<[f64; CONTROL_COUNT]>,
+    /// Effort, N²·m²·s; `None` where the dynamics are undefined (asin domain).
+    pub effort_n2m2s: Option<f64>,
+    /// Sample times, s.
+    pub time_s: Vec<f64>,
+    /// Local joint angles [joint][sample], rad.
+    pub theta_rad: Vec<Vec<f64>>,
+    /// Local joint speeds [joint][sample], rad/s.
+    pub theta_dot_rad_s: Vec<Vec<f64>>,
+    /// Driven joint torques [joint][sample], N·m.
+    pub torque_nm: Vec<Vec<f64>>,
+    /// Normal force at the sliding contact per sample, N (empty if open).
+    pub normal_force_n: Vec<f64>,
+    /// Friction force at the sliding contact per sample, N (empty if open).
+    pub friction_n: Vec<f64>,
+    /// Force the base exerts on link 1 per sample, N.
+    pub base_force_n: Vec<[f64; 2]>,
+    /// Friction coefficient the base needs per sample, |F_x| / (W_base + F_y);
+    /// `None` where the base would lift.
+    pub base_friction_demand: Vec<Option<f64>>,
+    /// Broken constraints (empty when feasible).
+    pub violations: Vec<Violation>,
+}
+
+impl StepResult {
+    /// Whether every constraint holds.
+    pub fn feasible(&self) -> bool {
+        self.violations.is_empty()
+    }
+    /// Peak |τ| per driven joint, N·m.
+    pub fn peak_torque_nm(&self) -> Vec<f64> {
+        self.torque_nm
+            .iter()
+            .map(|t| t.iter().fold(0.0f64, |m, v| m.max(v.abs())))
+            .collect()
+    }
+    /// RMS torque per driven joint (midpoint rule of the effort), N·m.
+    pub fn rms_torque_nm(&self) -> Vec<f64> {
+        let dt = self.dt_s();
+        self.torque_nm
+            .iter()
+            .map(|t| effort::rms_torque(t, dt))
+            .collect()
+    }
+    /// Peak |θ̇| per local joint, rad/s.
+    pub fn peak_joint_speed_rad_s(&self) -> Vec<f64> {
+        self.theta_dot_rad_s
+            .iter()
+            .map(|t| t.iter().fold(0.0f64, |m, v| m.max(v.abs())))
+            .collect()
+    }
+    /// Smallest normal force, N (`None` for the open chain).
+    pub fn min_normal_force_n(&self) -> Option<f64> {
+        self.normal_force_n.iter().copied().reduce(f64::min)
+    }
+    /// Largest friction coefficient the base needs; `None` if it would lift
+    /// at some sample or nothing was computed.
+    pub fn peak_base_friction_demand(&self) -> Option<f64> {
+        if self.base_friction_demand.is_empty() {
+            return None;
+        }
+        self.base_friction_demand
+            .iter()
+            .try_fold(0.0f64, |m, v| v.map(|v| m.max(v)))
+    }
+    fn dt_s(&self) -> f64 {
+        if self.time_s.len() > 1 {
+            self.time_s[1] - self.time_s[0]
+        } else {
+            0.0
+        }
+    }
+}
+
+/// Why a forward pass has no result.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum Undefined {
+    /// asin argument out of (−1, 1) at a sample.
+    Asin { sample: usize, argument: f64 },
+    /// A singular linear system at a sample.
+    Singular { sample: usize },
+}
+
+impl StepModel {
+    /// The model of `plan` under `params`.
+    pub fn new(plan: StepPlan, params: GaitParams) -> Self {
+        let m = params.samples;
+        let basis = (0..m)
+            .map(|i| Basis::at(i as f64 / (m - 1) as f64))
+            .collect();
+        StepModel {
+            plan,
+            params,
+            basis,
+        }
+    }
+
+    /// Number of free control points.
+    pub fn param_count(&self) -> usize {
+        FREE_COUNT * self.plan.mechanism.driven_joints()
+    }
+
+    /// The straight-line guess.
+    pub fn straight_line(&self) -> Vec<f64> {
+        (0..self.plan.mechanism.driven_joints())
+            .flat_map(|j| bspline::straight_line(self.plan.start_rad[j], self.plan.end_rad[j]))
+            .collect()
+    }
+
+    /// Control rows (one per driven joint) for parameters `p`.
+    pub fn control_rows(&self, p: &[f64]) -> Vec<[f64; CONTROL_COUNT]> {
+        (0..self.plan.mechanism.driven_joints())
+            .map(|j| {
+                bspline::controls(
+                    self.plan.start_rad[j],
+                    &p[FREE_COUNT * j..FREE_COUNT * (j + 1)],
+                    self.plan.end_rad[j],
+                )
+            })
+            .collect()
+    }
+
+    /// Parameters from control rows (the free C1–C3 of each row).
+    pub fn params_from_rows(rows: &[[f64; CONTROL_COUNT]]) -> Vec<f64> {
+        rows.iter()
+            .flat_map(|r| r[FIRST_FREE..FIRST_FREE + FREE_COUNT].to_vec())
+            .collect()
+    }
+
+    /// Bounds of every parameter: the joint range (convex-hull property).
+    pub fn bounds(&self) -> (Vec<f64>, Vec<f64>) {
+        let r = self.params.joint_range_rad;
+        (vec![-r; self.param_count()], vec![r; self.param_count()])
+    }
+
+    /// Sample spacing, s.
+    pub fn dt_s(&self) -> f64 {
+        self.params.step_time_s / (self.params.samples - 1) as f64
+    }
+
+    pub(crate) fn closed_chain(&self) -> ClosedChain {
+        ClosedChain {
+            mechanism: self.plan.mechanism,
+            link: self.params.link,
+            flat_mass_kg: self.plan.flat_links as f64 * self.params.link.mass_kg,
+            mu: self.params.mu,
+        }
+    }
+
+    /// Driven joint states at sample `m` with derivatives w.r.t. p.
+    fn driven_state(&self, m: usize, p: &[f64]) -> ([Dual; 3], [Dual; 3], [Dual; 3]) {
+        let b = &self.basis[m];
+        let ts = self.params.step_time_s;
+        let zero = Dual::cst(0.0);
+        let (mut th, mut thd, mut thdd) = ([zero; 3], [zero; 3], [zero; 3]);
+        for j in 0..self.plan.mechanism.driven_joints() {
+            let c = bspline::controls(
+                self.plan.start_rad[j],
+                &p[FREE_COUNT * j..FREE_COUNT * (j + 1)],
+                self.plan.end_rad[j],
+            );
+            let (v, d1, d2) = b.eval(&c);
+            let (mut g0, mut g1, mut g2) =
+                ([0.0; MAX_PARAMS], [0.0; MAX_PARAMS], [0.0; MAX_PARAMS]);
+            for f in 0..FREE_COUNT {
+                g0[FREE_COUNT * j + f] = b.value[FIRST_FREE + f];
+                g1[FREE_COUNT * j + f] = b.d1[FIRST_FREE + f] / ts;
+                g2[FREE_COUNT * j + f] = b.d2[FIRST_FREE + f] / (ts * ts);
+            }
+            th[j] = Dual::new(v, g0);
+            thd[j] = Dual::new(d1 / ts, g1);
+            thdd[j] = Dual::new(d2 / (ts * ts), g2);
+        }
+        (th, thd, thdd)
+    }
+
+    /// The forward pass at parameters `p`.
+    pub(crate) fn forward(&self, p: &[f64]) -> Result<Forward, Undefined> {
+        let mech = self.plan.mechanism;
+        let m_count = self.params.samples;
+        let d = mech.driven_joints();
+        let l = self.params.link.length_m;
+        let chain = self.closed_chain();
+        let mut fw = Forward {
+            kin: Vec::with_capacity(m_count),
+            lu: Vec::new(),
+            x: Vec::new(),
+            sign: Vec::new(),
+            open_torque: Vec::new(),
+            open_base_force: Vec::new(),
+            torque_nm: vec![Vec::with_capacity(m_count); d],
+            effort: 0.0,
+            constraints: Vec::new(),
+        };
+        for m in 0..m_count {
+            let (th, thd, thdd) = self.driven_state(m, p);
+            let kin = kinematics(mech, l, &th[..d], &thd[..d], &thdd[..d]).map_err(|e| {
+                Undefined::Asin {
+                    sample: m,
+                    argument: e.argument,
+                }
+            })?;
+            self.kinematic_constraints(m, &kin, &mut fw.constraints);
+            if mech.is_closed() {
+                let kv = value_kin(&kin);
+                let sign = sliding_sign(chain.slide_velocity(&kv));
+                let (lu, x) = chain
+                    .solve(&kv, sign)
+                    .ok_or(Undefined::Singular { sample: m })?;
+                for j in 0..d {
+                    fw.torque_nm[j].push(x[chain.torque_index(j + 1)]);
+                }
+                let normal = x[chain.normal_index()];
+                fw.constraints.push(Sampled {
+                    kind: ConstraintKind::NormalForce,
+                    sample: m,
+                    joint: 0,
+                    value: -normal / (self.params.link.mass_kg * GRAVITY_M_S2),
+                    grad: [0.0; MAX_PARAMS],
+                });
+                fw.lu.push(lu);
+                fw.x.push(x);
+                fw.sign.push(sign);
+            } else {
+                let (t, f) = open_chain(
+                    &self.params.link,
+                    &kin.phi[..3],
+                    &kin.omega[..3],
+                    &kin.alpha[..3],
+                );
+                for j in 0..3 {
+                    fw.torque_nm[j].push(t[j].v);
+                }
+                fw.open_torque.push([t[0], t[1], t[2]]);
+                fw.open_base_force.push([f[0].v, f[1].v]);
+            }
+            fw.kin.push(kin);
+        }
+        let dt = self.dt_s();
+        fw.effort = fw
+            .torque_nm
+            .iter()
+            .map(|t| effort::joint_effort(t, dt))
+            .sum();
+        Ok(fw)
+    }
+
+    fn kinematic_constraints(&self, m: usize, kin: &Kin<Dual>, out: &mut Vec<Sampled>) {
+        let mech = self.plan.mechanism;
+        let range = self.params.joint_range_rad;
+        for j in 0..mech.joints() {
+            let th = kin.theta[j];
+            let s = if th.v >= 0.0 { 1.0 } else { -1.0 };
+            out.push(Sampled {
+                kind: ConstraintKind::JointRange,
+                sample: m,
+                joint: j,
+                value: s * th.v - range,
+                grad: th.scale(s).d,
+            });
+        }
+        // Joints 2..=k (the tip of a closed chain is on the ground by construction).
+        let last = if mech.is_closed() {
+            kin.links - 1
+        } else {
+            kin.links
+        };
+        let inv_l = 1.0 / self.params.link.length_m;
+        for i in 1..=last {
+            let y = kin.joint_pos[i][1];
+            out.push(Sampled {
+                kind: ConstraintKind::GroundClearance,
+                sample: m,
+                joint: i,
+                value: -y.v * inv_l,
+                grad: y.scale(-inv_l).d,
+            });
+        }
+    }
+
+    /// Effort (N²·m²·s) and its gradient w.r.t. p; `None` where undefined.
+    pub fn effort_and_gradient(&self, p: &[f64]) -> Option<(f64, Vec<f64>)> {
+        let fw = self.forward(p).ok()?;
+        let g = self.gradient(&fw, 1.0, &[]);
+        Some((fw.effort, g))
+    }
+
+    /// Effort alone (N²·m²·s); `None` where undefined.
+    pub fn effort(&self, p: &[f64]) -> Option<f64> {
+        self.forward(p).ok().map(|f| f.effort)
+    }
+
+    /// Evaluates trajectories `p` in full.
+    pub fn evaluate(&self, p: &[f64]) -> StepResult {
+        let mut res = StepResult {
+            step: self.plan.step,
+            mechanism: self.plan.mechanism,
+            mirrored: self.plan.mirrored,
+            global_joints: self.plan.global_joints.clone(),
+            controls_rad: self.control_rows(p),
+            effort_n2m2s: None,
+            time_s: Vec::new(),
+            theta_rad: Vec::new(),
+            theta_dot_rad_s: Vec::new(),
+            torque_nm: Vec::new(),
+            normal_force_n: Vec::new(),
+            friction_n: Vec::new(),
+            base_force_n: Vec::new(),
+            base_friction_demand: Vec::new(),
+            violations: Vec::new(),
+        };
+        let fw = match self.forward(p) {
+            Ok(fw) => fw,
+            Err(Undefined::Asin { sample, argument }) => {
+                res.violations.push(Violation {
+                    constraint: ConstraintKind::AsinDomain,
+                    joint: None,
+                    time_s: sample as f64 * self.dt_s(),
+                    value: argument,
+                    limit: argument.signum(),
+                });
+                return res;
+            }
+            Err(Undefined::Singular { .. }) => return res,
+        };
+        self.fill_result(&fw, &mut res);
+        res
+    }
+
+    fn fill_result(&self, fw: &Forward, res: &mut StepResult) {
+        let mech = self.plan.mechanism;
+        let dt = self.dt_s();
+        let chain = self.closed_chain();
+        let link = self.params.link;
+        res.effort_n2m2s = Some(fw.effort);
+        res.time_s = (0..fw.kin.len()).map(|m| m as f64 * dt).collect();
+        res.theta_rad = (0..mech.joints())
+            .map(|j| fw.kin.iter().map(|k| k.theta[j].v).collect())
+            .collect();
+        res.theta_dot_rad_s = (0..mech.joints())
+            .map(|j| fw.kin.iter().map(|k| k.theta_dot[j].v).collect())
+            .collect();
+        res.torque_nm = fw.torque_nm.clone();
+        if mech.is_closed() {
+            res.normal_force_n = fw.x.iter().map(|x| x[chain.normal_index()]).collect();
+            res.friction_n =
+                fw.x.iter()
+                    .zip(&fw.sign)
+                    .map(|(x, s)| -self.params.mu * s * x[chain.normal_index()])
+                    .collect();
+            res.base_force_n = fw.x.iter().map(|x| [x[0], x[1]]).collect();
+        } else {
+            res.base_force_n = fw.open_base_force.clone();
+        }
+        let base_weight_n = self.plan.base_links as f64 * link.mass_kg * GRAVITY_M_S2;
+        res.base_friction_demand = res
+            .base_force_n
+            .iter()
+            .map(|f| {
+                let normal = base_weight_n + f[1];
+                (normal > 0.0).then(|| f[0].abs() / normal)
+            })
+            .collect();
+        res.violations = self.violations(fw);
+    }
+
+    /// The worst violation per (kind, joint), in physical units.
+    fn violations(&self, fw: &Forward) -> Vec<Violation> {
+        let range = self.params.joint_range_rad;
+        let l = self.params.link.length_m;
+        let mg = self.params.link.mass_kg * GRAVITY_M_S2;
+        let mut worst: Vec<(ConstraintKind, usize, usize, f64)> = Vec::new();
+        for c in &fw.constraints {
+            let excess = match c.kind {
+                ConstraintKind::JointRange => c.value - constraints::JOINT_RANGE_TOL_RAD,
+                ConstraintKind::GroundClearance => c.value * l - constraints::GROUND_TOL_M,
+                ConstraintKind::NormalForce => c.value * mg - constraints::NORMAL_FORCE_TOL_N,
+                ConstraintKind::AsinDomain => c.value,
+            };
+            if excess <= 0.0 {
+                continue;
+            }
+            match worst.iter_mut().find(|w| w.0 == c.kind && w.1 == c.joint) {
+                Some(w) if w.3 >= excess => {}
+                Some(w) => *w = (c.kind, c.joint, c.sample, excess),
+                None => worst.push((c.kind, c.joint, c.sample, excess)),
+            }
+        }
+        let dt = self.dt_s();
+        worst
+            .into_iter()
+            .map(|(kind, joint, sample, _)| {
+                let k = &fw.kin[sample];
+                let (joint, value, limit) = match kind {
+                    ConstraintKind::JointRange => {
+                        let th = k.theta[joint].v;
+                        (Some(joint + 1), th, range.copysign(th))
+                    }
+                    ConstraintKind::GroundClearance => {
+                        (Some(joint + 1), k.joint_pos[joint][1].v, 0.0)
+                    }
+                    _ => (None, fw.x[sample][self.closed_chain().normal_index()], 0.0),
+                };
+                let _ = l;
+                Violation {
+                    constraint: kind,
+                    joint,
+                    time_s: sample as f64 * dt,
+                    value,
+                    limit,
+                }
+            })
+            .collect()
+    }
+}
+
+/// The plain-number part of a dual state.
+pub(crate) fn value_kin(k: &Kin<Dual>) -> Kin<f64> {
+    let p = |a: &[[Dual; 2]; 5]| a.map(|q| [q[0].v, q[1].v]);
+    Kin {
+        links: k.links,
+        phi: k.phi.map(|x| x.v),
+        sin_phi: k.sin_phi.map(|x| x.v),
+        cos_phi: k.cos_phi.map(|x| x.v),
+        omega: k.omega.map(|x| x.v),
+        alpha: k.alpha.map(|x| x.v),
+        theta: k.theta.map(|x| x.v),
+        theta_dot: k.theta_dot.map(|x| x.v),
+        joint_pos: p(&k.joint_pos),
+        joint_vel: p(&k.joint_vel),
+        joint_acc: p(&k.joint_acc),
+        centroid_acc: k.centroid_acc.map(|q| [q[0].v, q[1].v]),
+        asin_arg: k.asin_arg,
+    }
+}
