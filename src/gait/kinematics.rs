@@ -190,7 +190,7 @@ mod tests {
     #[test]
     fn passive_rates_match_finite_differences_in_time() {
         // θ(t) = θ0 + θ̇ t + ½ θ̈ t²: compare φ̇_k, φ̈_k with differences of φ_k.
-        let th0 = [0.2, 0.4, -0.3];
+        let th0 = [0.2, 0.1, -0.5];
         let thd = [0.5, -0.8, 0.3];
         let thdd = [1.5, 0.5, -2.0];
         let at = |t: f64| {

@@ -38,6 +38,8 @@ use serde::Serialize;
 pub enum StartKind {
     /// From the straight-line guess, which was feasible.
     StraightLine,
+    /// From a caller's guess, which was feasible.
+    GivenGuess,
     /// From a feasible point found by the phase-one search (the straight
     /// line was not feasible).
     Searched,
@@ -160,15 +162,34 @@ fn violation(model: &StepModel, p: &[f64]) -> f64 {
 
 /// Minimises the effort of `model`'s step from the straight-line guess.
 pub fn optimise_step(model: &StepModel, opts: &OptimiseOptions) -> Optimised {
+    optimise_from(model, &model.straight_line(), StartKind::StraightLine, opts)
+}
+
+/// Minimises the effort of `model`'s step from the free control points
+/// `guess` (rad), searching for a feasible start first if it is not one.
+pub fn optimise_step_from(model: &StepModel, guess: &[f64], opts: &OptimiseOptions) -> Optimised {
+    optimise_from(model, guess, StartKind::GivenGuess, opts)
+}
+
+fn optimise_from(
+    model: &StepModel,
+    guess: &[f64],
+    feasible_kind: StartKind,
+    opts: &OptimiseOptions,
+) -> Optimised {
     let (lo, hi) = model.bounds();
-    let straight = model.straight_line();
-    let effort_straight = model.effort(&straight);
+    let guess: Vec<f64> = guess
+        .iter()
+        .zip(lo.iter().zip(&hi))
+        .map(|(v, (l, h))| v.clamp(*l, *h))
+        .collect();
+    let effort_straight = model.effort(&model.straight_line());
     let mut evaluations = 0;
     let mut iterations = 0;
-    let (start, start_kind) = if violation(model, &straight) <= opts.feasibility_tol {
-        (straight.clone(), StartKind::StraightLine)
+    let (start, start_kind) = if violation(model, &guess) <= opts.feasibility_tol {
+        (guess.clone(), feasible_kind)
     } else {
-        let (p, its, evals) = search_feasible_start(model, &straight, &lo, &hi, opts);
+        let (p, its, evals) = search_feasible_start(model, &guess, &lo, &hi, opts);
         iterations += its;
         evaluations += evals;
         let kind = if violation(model, &p) <= opts.feasibility_tol {
@@ -190,6 +211,8 @@ pub fn optimise_step(model: &StepModel, opts: &OptimiseOptions) -> Optimised {
     let mut p = start.clone();
     let mut outer = 0;
     let mut previous = f64::INFINITY;
+    // Best point seen: feasible with the lowest effort, else least violated.
+    let mut best = (start.clone(), score(model, &start, opts.feasibility_tol));
     for _ in 0..opts.max_outer {
         outer += 1;
         let Some(run) = opts.inner.minimise(&mut al, &p, &lo, &hi) else {
@@ -199,6 +222,10 @@ pub fn optimise_step(model: &StepModel, opts: &OptimiseOptions) -> Optimised {
         p = run.x;
         let Ok(fw) = model.forward(&p) else { break };
         let worst = fw.constraints.iter().fold(0.0f64, |m, c| m.max(c.value));
+        let here = score(model, &p, opts.feasibility_tol);
+        if here < best.1 {
+            best = (p.clone(), here);
+        }
         for (l, c) in al.lambda.iter_mut().zip(&fw.constraints) {
             *l = (*l + al.rho * c.value).max(0.0);
         }
@@ -213,18 +240,9 @@ pub fn optimise_step(model: &StepModel, opts: &OptimiseOptions) -> Optimised {
         previous = worst;
     }
     evaluations += al.evaluations;
-    let mut result = model.evaluate(&p);
-    // Never hand back something worse than a feasible start.
-    let start_result = model.evaluate(&start);
-    let worse = match (result.effort_n2m2s, start_result.effort_n2m2s) {
-        (Some(e), Some(s)) => e > s,
-        (None, Some(_)) => true,
-        _ => false,
-    };
-    if start_result.feasible() && (!result.feasible() || worse) {
-        result = start_result;
-        p = start;
-    }
+    // Hand back the best point seen (never worse than a feasible start).
+    let p = best.0;
+    let result = model.evaluate(&p);
     Optimised {
         start: start_kind,
         effort_straight_n2m2s: effort_straight,
@@ -236,6 +254,22 @@ pub fn optimise_step(model: &StepModel, opts: &OptimiseOptions) -> Optimised {
         constraints_satisfied: result.feasible(),
         params: p,
         result,
+    }
+}
+
+/// Ranks points: feasible ones by effort (below 1e300), others by their
+/// worst scaled violation (above).
+fn score(model: &StepModel, p: &[f64], tol: f64) -> f64 {
+    match model.forward(p) {
+        Ok(fw) => {
+            let worst = fw.constraints.iter().fold(0.0f64, |m, c| m.max(c.value));
+            if worst <= tol && model.evaluate(p).feasible() {
+                fw.effort
+            } else {
+                1e300 * (1.0 + worst.min(1e300))
+            }
+        }
+        Err(_) => f64::INFINITY,
     }
 }
 
