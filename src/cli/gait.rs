@@ -337,9 +337,16 @@ fn fmt_list(v: &[f64]) -> String {
         .join(" ")
 }
 
+/// Prints the text summary; a closed stdout (e.g. a pipe into `head`) is
+/// not worth a panic.
 fn print_summary(g: &GaitResult) {
-    println!(
-        "gait: {} links, {} steps computed",
+    use std::io::Write;
+    let _ = std::io::stdout().write_all(summary(g).as_bytes());
+}
+
+fn summary(g: &GaitResult) -> String {
+    let mut o = format!(
+        "gait: {} links, {} steps computed\n",
         g.params.link_count,
         g.steps.len()
     );
@@ -354,29 +361,30 @@ fn print_summary(g: &GaitResult) {
             let names: Vec<&str> = r.violations.iter().map(|v| v.constraint.name()).collect();
             format!("INFEASIBLE ({})", names.join(", "))
         };
-        println!(
-            "  step {} {}{}: effort {effort} N²m²s, peak torque [{}] N·m, rms [{}] N·m, {state}",
+        o += &format!(
+            "  step {} {}{}: effort {effort} N²m²s, peak torque [{}] N·m, rms [{}] N·m, {state}\n",
             r.step,
             r.mechanism.name(),
             if r.mirrored { " mirrored" } else { "" },
             fmt_list(&r.peak_torque_nm()),
             fmt_list(&r.rms_torque_nm()),
         );
-        if let Some(o) = &s.optimisation {
-            println!(
-                "    optimiser: start {:?}, {} iterations, effort {:?} -> {:?}",
-                o.start, o.iterations, o.effort_start_n2m2s, o.effort_end_n2m2s
+        if let Some(opt) = &s.optimisation {
+            o += &format!(
+                "    optimiser: start {:?}, {} iterations, effort {:?} -> {:?} N²m²s\n",
+                opt.start, opt.iterations, opt.effort_start_n2m2s, opt.effort_end_n2m2s
             );
         }
     }
-    match g.total_effort_n2m2s {
-        Some(e) => println!("total effort {e:.5e} N²m²s"),
-        None => println!("total effort undefined"),
-    }
-    println!(
-        "advance {:.4} m per {:.2} s cycle, speed {:.5} m/s",
+    o += &match g.total_effort_n2m2s {
+        Some(e) => format!("total effort {e:.5e} N²m²s\n"),
+        None => "total effort undefined\n".to_string(),
+    };
+    o += &format!(
+        "advance {:.4} m per {:.2} s cycle, speed {:.5} m/s\n",
         g.advance_m, g.cycle_time_s, g.speed_m_s
     );
+    o
 }
 
 fn csv_text(s: &StepOutcome) -> String {

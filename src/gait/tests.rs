@@ -525,13 +525,26 @@ fn optimiser_lowers_every_reference_step_from_a_feasible_straight_start() {
 fn optimiser_searches_a_feasible_start_from_an_infeasible_guess() {
     let params = GaitParams::reference();
     let model = StepModel::new(gait_steps(6, params.gait_angle_rad)[0].clone(), params);
-    // Joint 1 swung below the ground: joint 2 underground at mid-step.
-    let guess = vec![-0.4, -0.4, -0.4, -0.6, -0.7, -0.75];
-    assert!(!model.evaluate(&guess).feasible());
+    // Joint 1 dips below the level: joint 2 underground at mid-step.
+    let guess = vec![-0.2, -0.2, -0.1, 0.2, 0.2, 0.0];
+    let r = model.evaluate(&guess);
+    assert!(
+        r.effort_n2m2s.is_some()
+            && r.violations
+                .iter()
+                .any(|v| v.constraint == ConstraintKind::GroundClearance)
+    );
     let o = optimise_step_from(&model, &guess, &OptimiseOptions::default());
     assert_eq!(o.start, StartKind::Searched);
     assert!(o.constraints_satisfied, "{:?}", o.result.violations);
     assert!(o.effort_end_n2m2s.unwrap() <= o.effort_start_n2m2s.unwrap());
+    // From a guess where the dynamics are undefined (link 3 cannot reach
+    // the ground) the search first pulls the controls back.
+    let undefined = vec![-0.4, -0.4, -0.4, -0.6, -0.7, -0.75];
+    assert!(model.effort(&undefined).is_none());
+    let o = optimise_step_from(&model, &undefined, &OptimiseOptions::default());
+    assert_eq!(o.start, StartKind::Searched);
+    assert!(o.constraints_satisfied, "{:?}", o.result.violations);
 }
 
 fn total_optimum(params: &GaitParams) -> f64 {
