@@ -121,9 +121,16 @@ impl ClosedChain {
         }
     }
 
-    /// A and b, read off the residual: b = −r(0), column j of A = r(e_j) + b.
-    pub fn assemble(&self, kin: &Kin<f64>, sign: f64) -> ([[f64; MAX_N]; MAX_N], [f64; MAX_N]) {
+    /// A and b, read off the residual: b = −r(0), column j of A = r(e_j) + b
+    /// (the slow, obviously right way; [`ClosedChain::assemble_into`] is
+    /// checked against it).
+    pub fn assemble_by_probing(
+        &self,
+        kin: &Kin<f64>,
+        sign: f64,
+    ) -> ([[f64; MAX_N]; MAX_N], [f64; MAX_N]) {
         let n = self.size();
+        let mut a = [[0.0; MAX_N]; MAX_N];
         let mut x = [0.0; MAX_N];
         let mut r = [0.0; MAX_N];
         self.residual(kin, sign, &x[..n], &mut r[..n]);
@@ -131,7 +138,6 @@ impl ClosedChain {
         for i in 0..n {
             b[i] = -r[i];
         }
-        let mut a = [[0.0; MAX_N]; MAX_N];
         for j in 0..n {
             x[j] = 1.0;
             self.residual(kin, sign, &x[..n], &mut r[..n]);
@@ -143,11 +149,112 @@ impl ClosedChain {
         (a, b)
     }
 
+    /// Writes the coefficients of [`ClosedChain::residual`] into `a`
+    /// (zeroed by the caller) and returns b = −r(0).
+    pub fn assemble_into(
+        &self,
+        kin: &Kin<f64>,
+        sign: f64,
+        a: &mut [[f64; MAX_N]; MAX_N],
+    ) -> [f64; MAX_N] {
+        let n = self.size();
+        let mut r = [0.0; MAX_N];
+        self.residual(kin, sign, &[0.0; MAX_N][..n], &mut r[..n]);
+        let mut b = [0.0; MAX_N];
+        for i in 0..n {
+            b[i] = -r[i];
+        }
+        let half = 0.5 * self.link.length_m;
+        let d = self.mechanism.driven_joints();
+        let normal = self.normal_index();
+        let mu_sign = self.mu * sign;
+        for i in 1..=kin.links {
+            let row = 3 * (i - 1);
+            let (s, c) = (kin.sin_phi[i - 1], kin.cos_phi[i - 1]);
+            let fi = self.force_index(i);
+            a[row][fi] = 1.0;
+            a[row + 1][fi + 1] = 1.0;
+            a[row + 2][fi] = half * s;
+            a[row + 2][fi + 1] = -half * c;
+            if i < self.force_pairs() {
+                let fo = self.force_index(i + 1);
+                a[row][fo] = -1.0;
+                a[row + 1][fo + 1] = -1.0;
+                a[row + 2][fo] = half * s;
+                a[row + 2][fo + 1] = -half * c;
+            } else {
+                // Contact as G = (μ sign F_R, −F_R).
+                a[row][normal] = -mu_sign;
+                a[row + 1][normal] = 1.0;
+                a[row + 2][normal] = half * s * mu_sign + half * c;
+            }
+            if i <= d {
+                a[row + 2][self.torque_index(i)] = 1.0;
+            }
+            if i < d {
+                a[row + 2][self.torque_index(i + 1)] = -1.0;
+            }
+        }
+        if self.mechanism == Mechanism::M3 {
+            let f5 = self.force_index(5);
+            a[12][f5] = 1.0;
+            a[12][normal] = -mu_sign;
+            a[13][f5 + 1] = 1.0;
+            a[13][normal] = 1.0;
+        }
+        b
+    }
+
     /// Solves one sample: the factorisation (kept for the gradient) and x.
     pub fn solve(&self, kin: &Kin<f64>, sign: f64) -> Option<(Lu, [f64; MAX_N])> {
-        let (a, b) = self.assemble(kin, sign);
-        let lu = Lu::factor(self.size(), a)?;
-        let x = lu.solve(&b);
+        let mut lu = Lu::zeroed(self.size());
+        let x = self.solve_into(kin, sign, &mut lu)?;
         Some((lu, x))
+    }
+
+    /// As [`ClosedChain::solve`], factorising into `lu` (a [`Lu::zeroed`]
+    /// of the system's size) in place.
+    pub fn solve_into(&self, kin: &Kin<f64>, sign: f64, lu: &mut Lu) -> Option<[f64; MAX_N]> {
+        let b = self.assemble_into(kin, sign, lu.matrix_mut());
+        lu.factor_in_place().then(|| lu.solve(&b))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::gait::kinematics::kinematics;
+
+    #[test]
+    fn direct_assembly_matches_probing_the_residual() {
+        let link = LinkParams::thin_rod(0.015, 0.14);
+        for mechanism in [Mechanism::M1, Mechanism::M2, Mechanism::M3] {
+            for sign in [-1.0, 0.0, 1.0] {
+                let chain = ClosedChain {
+                    mechanism,
+                    link,
+                    flat_mass_kg: 0.03,
+                    mu: 0.4,
+                };
+                let th = [0.3, -0.2, -0.4];
+                let kin =
+                    kinematics::<f64>(mechanism, 0.14, &th, &[0.5, -1.0, 0.7], &[2.0, -3.0, 1.0])
+                        .unwrap();
+                let (a0, b0) = chain.assemble_by_probing(&kin, sign);
+                let mut a = [[0.0; MAX_N]; MAX_N];
+                let b = chain.assemble_into(&kin, sign, &mut a);
+                for i in 0..chain.size() {
+                    assert!((b[i] - b0[i]).abs() < 1e-15);
+                    for j in 0..MAX_N {
+                        assert!(
+                            (a[i][j] - a0[i][j]).abs() < 1e-15,
+                            "{mechanism:?} A[{i}][{j}]: {} vs {}",
+                            a[i][j],
+                            a0[i][j]
+                        );
+                    }
+                }
+            }
+        }
     }
 }

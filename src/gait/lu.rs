@@ -17,35 +17,83 @@ pub struct Lu {
 
 impl Lu {
     /// Factorises the leading n×n block of `a`; `None` if it is singular.
-    pub fn factor(n: usize, mut a: [[f64; MAX_N]; MAX_N]) -> Option<Self> {
-        let mut perm = [0usize; MAX_N];
-        for (i, p) in perm.iter_mut().enumerate() {
+    pub fn factor(n: usize, a: [[f64; MAX_N]; MAX_N]) -> Option<Self> {
+        let mut lu = Lu {
+            n,
+            a,
+            perm: [0; MAX_N],
+        };
+        lu.factor_in_place().then_some(lu)
+    }
+
+    /// An n×n zero matrix to fill through [`Lu::matrix_mut`] and then
+    /// factorise in place (saves copying the matrix around).
+    pub fn zeroed(n: usize) -> Self {
+        Lu {
+            n,
+            a: [[0.0; MAX_N]; MAX_N],
+            perm: [0; MAX_N],
+        }
+    }
+
+    /// The matrix before [`Lu::factor_in_place`].
+    pub fn matrix_mut(&mut self) -> &mut [[f64; MAX_N]; MAX_N] {
+        &mut self.a
+    }
+
+    /// Factorises the stored matrix; `false` if it is singular (a pivot
+    /// below 1e-14 of the largest entry).
+    pub fn factor_in_place(&mut self) -> bool {
+        let n = self.n;
+        let a = &mut self.a;
+        for (i, p) in self.perm.iter_mut().enumerate() {
             *p = i;
         }
-        let scale = a
-            .iter()
-            .take(n)
-            .flat_map(|r| r[..n].iter())
-            .fold(0.0f64, |m, v| m.max(v.abs()));
+        let mut scale = 0.0f64;
+        for row in a.iter().take(n) {
+            for v in &row[..n] {
+                let v = v.abs();
+                if v > scale {
+                    scale = v;
+                }
+            }
+        }
         for k in 0..n {
-            let piv = (k..n).max_by(|&i, &j| a[i][k].abs().total_cmp(&a[j][k].abs()))?;
+            let mut piv = k;
+            for i in k + 1..n {
+                if a[i][k].abs() > a[piv][k].abs() {
+                    piv = i;
+                }
+            }
             if !(a[piv][k].abs() > 1e-14 * scale) {
-                return None;
+                return false;
             }
             a.swap(k, piv);
-            perm.swap(k, piv);
+            self.perm.swap(k, piv);
             let inv = 1.0 / a[k][k];
-            for i in k + 1..n {
-                let f = a[i][k] * inv;
-                a[i][k] = f;
+            let (upper, lower) = a.split_at_mut(k + 1);
+            let pivot_row = &upper[k];
+            // The systems are banded with a few dense columns: update only
+            // the pivot row's nonzero columns.
+            let mut cols = [0usize; MAX_N];
+            let mut count = 0;
+            for j in k + 1..n {
+                if pivot_row[j] != 0.0 {
+                    cols[count] = j;
+                    count += 1;
+                }
+            }
+            for row in lower.iter_mut().take(n - k - 1) {
+                let f = row[k] * inv;
+                row[k] = f;
                 if f != 0.0 {
-                    for j in k + 1..n {
-                        a[i][j] -= f * a[k][j];
+                    for &j in &cols[..count] {
+                        row[j] -= f * pivot_row[j];
                     }
                 }
             }
         }
-        Some(Lu { n, a, perm })
+        true
     }
 
     /// x with A x = b.

@@ -249,8 +249,13 @@ impl StepModel {
             open_base_force: Vec::new(),
             torque_nm: vec![Vec::with_capacity(m_count); d],
             effort: 0.0,
-            constraints: Vec::new(),
+            constraints: Vec::with_capacity(m_count * (mech.joints() + mech.rigid_links() + 1)),
         };
+        if mech.is_closed() {
+            fw.lu.reserve(m_count);
+            fw.x.reserve(m_count);
+            fw.sign.reserve(m_count);
+        }
         for m in 0..m_count {
             let (th, thd, thdd) = self.driven_state(m, p);
             let kin = kinematics(mech, l, &th[..d], &thd[..d], &thdd[..d]).map_err(|e| {
@@ -263,8 +268,10 @@ impl StepModel {
             if mech.is_closed() {
                 let kv = value_kin(&kin);
                 let sign = sliding_sign(chain.slide_velocity(&kv));
-                let (lu, x) = chain
-                    .solve(&kv, sign)
+                fw.lu.push(Lu::zeroed(chain.size()));
+                let lu = fw.lu.last_mut().expect("just pushed");
+                let x = chain
+                    .solve_into(&kv, sign, lu)
                     .ok_or(Undefined::Singular { sample: m })?;
                 for j in 0..d {
                     fw.torque_nm[j].push(x[chain.torque_index(j + 1)]);
@@ -277,7 +284,6 @@ impl StepModel {
                     value: -normal / (self.params.link.mass_kg * GRAVITY_M_S2),
                     grad: [0.0; MAX_PARAMS],
                 });
-                fw.lu.push(lu);
                 fw.x.push(x);
                 fw.sign.push(sign);
             } else {
