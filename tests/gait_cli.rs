@@ -191,6 +191,9 @@ fn bad_parameters_exit_2_and_write_nothing() {
         (vec!["--samples", "2"], "samples"),
         (vec!["--steps", "7"], "steps"),
         (vec!["--inertia", "sphere"], "inertia"),
+        (vec!["--steps", "1,1"], "steps"),
+        (vec!["--mu", "-0.1"], "mu"),
+        (vec!["--link-length", "0"], "link-length"),
     ] {
         let mut all = args.clone();
         all.extend(["--json", "--csv", csv]);

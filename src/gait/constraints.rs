@@ -31,6 +31,8 @@ pub enum ConstraintKind {
     /// The asin argument of the passive joint inside [−1, 1] (the tip can
     /// reach the ground).
     AsinDomain,
+    /// The per-sample linear system solvable (not singular).
+    RegularSystem,
 }
 
 impl ConstraintKind {
@@ -41,6 +43,7 @@ impl ConstraintKind {
             ConstraintKind::GroundClearance => "ground_clearance",
             ConstraintKind::NormalForce => "normal_force",
             ConstraintKind::AsinDomain => "asin_domain",
+            ConstraintKind::RegularSystem => "regular_system",
         }
     }
 }

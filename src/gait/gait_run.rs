@@ -58,6 +58,13 @@ fn plans(params: &GaitParams, steps: &[usize]) -> Result<Vec<StepPlan>, GaitErro
     if steps.is_empty() {
         return Ok(all);
     }
+    if let Some(twice) = steps
+        .iter()
+        .enumerate()
+        .find(|(i, s)| steps[..*i].contains(s))
+    {
+        return Err(GaitError::bad("steps", twice.1, "each step at most once"));
+    }
     steps
         .iter()
         .map(|&s| {

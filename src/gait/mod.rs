@@ -123,21 +123,23 @@ impl GaitParams {
     /// Checks every parameter; the error names the field, value and what is
     /// allowed (field names as the CLI flags, angles in degrees).
     pub fn validate(&self) -> Result<(), GaitError> {
-        let positive = |field: &str, v: f64, unit: &str| {
-            if v.is_finite() && v > 0.0 {
+        // Upper limits keep every product of the model finite in f64; they
+        // are far outside any snake robot.
+        let within = |field: &str, v: f64, max: f64, unit: &str| {
+            if v.is_finite() && v > 0.0 && v <= max {
                 Ok(())
             } else {
                 Err(GaitError::bad(
                     field,
-                    v,
-                    &format!("a finite number above 0 {unit}"),
+                    format!("{v:?}"),
+                    &format!("a number above 0 and at most {max} {unit}"),
                 ))
             }
         };
-        positive("link-mass", self.link.mass_kg, "kg")?;
-        positive("link-length", self.link.length_m, "m")?;
-        positive("link-inertia", self.link.izz_kg_m2, "kg·m²")?;
-        positive("step-time", self.step_time_s, "s")?;
+        within("link-mass", self.link.mass_kg, 1e3, "kg")?;
+        within("link-length", self.link.length_m, 1e2, "m")?;
+        within("link-inertia", self.link.izz_kg_m2, 1e3, "kg·m²")?;
+        within("step-time", self.step_time_s, 1e4, "s")?;
         if !LINK_COUNT_RANGE.contains(&self.link_count) {
             return Err(GaitError::bad(
                 "links",
@@ -153,11 +155,11 @@ impl GaitParams {
                 "degrees strictly between 0 and 90",
             ));
         }
-        if !(self.mu.is_finite() && self.mu >= 0.0) {
+        if !(self.mu.is_finite() && (0.0..=10.0).contains(&self.mu)) {
             return Err(GaitError::bad(
                 "mu",
-                self.mu,
-                "a finite number at or above 0",
+                format!("{:?}", self.mu),
+                "a number from 0 to 10",
             ));
         }
         let range_deg = self.joint_range_rad.to_degrees();

@@ -386,7 +386,16 @@ impl StepModel {
                 });
                 return res;
             }
-            Err(Undefined::Singular { .. }) => return res,
+            Err(Undefined::Singular { sample }) => {
+                res.violations.push(Violation {
+                    constraint: ConstraintKind::RegularSystem,
+                    joint: None,
+                    time_s: sample as f64 * self.dt_s(),
+                    value: 0.0,
+                    limit: 0.0,
+                });
+                return res;
+            }
         };
         self.fill_result(&fw, &mut res);
         res
@@ -440,7 +449,7 @@ impl StepModel {
                 ConstraintKind::JointRange => c.value - constraints::JOINT_RANGE_TOL_RAD,
                 ConstraintKind::GroundClearance => c.value * l - constraints::GROUND_TOL_M,
                 ConstraintKind::NormalForce => c.value * mg - constraints::NORMAL_FORCE_TOL_N,
-                ConstraintKind::AsinDomain => c.value,
+                ConstraintKind::AsinDomain | ConstraintKind::RegularSystem => c.value,
             };
             if excess <= 0.0 {
                 continue;
