@@ -92,6 +92,14 @@ impl Basis {
         b
     }
 
+    /// ∂/∂C_k of (θ, dθ/du, d²θ/du²) for the free control points C1–C3:
+    /// the trajectory is linear in its control points, so these are the
+    /// basis functions of indices 2, 3, 4 and their derivatives.
+    pub fn free_derivatives(&self) -> [[f64; FREE_COUNT]; 3] {
+        let pick = |w: &[f64; CONTROL_COUNT]| [w[FIRST_FREE], w[FIRST_FREE + 1], w[FIRST_FREE + 2]];
+        [pick(&self.value), pick(&self.d1), pick(&self.d2)]
+    }
+
     /// Value, du and du² of the trajectory with these control points.
     pub fn eval(&self, controls: &[f64; CONTROL_COUNT]) -> (f64, f64, f64) {
         let dot = |w: &[f64; 7]| w.iter().zip(controls).map(|(a, b)| a * b).sum::<f64>();
@@ -143,6 +151,35 @@ mod tests {
             let (vm, dm, _) = Basis::at(u - h).eval(&c);
             assert!((d1 - (vp - vm) / (2.0 * h)).abs() < 1e-7, "u {u}");
             assert!((d2 - (dp - dm) / (2.0 * h)).abs() < 1e-5, "u {u}");
+        }
+    }
+
+    #[test]
+    fn free_control_derivatives_match_differences() {
+        let free = [0.5, -0.3, 0.8];
+        let h = 1e-7;
+        for k in 0..=20 {
+            let b = Basis::at(k as f64 / 20.0);
+            let exact = b.free_derivatives();
+            for q in 0..FREE_COUNT {
+                let (mut up, mut down) = (free, free);
+                up[q] += h;
+                down[q] -= h;
+                let (vu, du, au) = b.eval(&controls(0.1, &up, 0.4));
+                let (vd, dd, ad) = b.eval(&controls(0.1, &down, 0.4));
+                let fd = [
+                    (vu - vd) / (2.0 * h),
+                    (du - dd) / (2.0 * h),
+                    (au - ad) / (2.0 * h),
+                ];
+                for order in 0..3 {
+                    assert!(
+                        (exact[order][q] - fd[order]).abs() < 1e-6 * (1.0 + fd[order].abs()),
+                        "u {k}/20 C{} order {order}",
+                        q + 1
+                    );
+                }
+            }
         }
     }
 

@@ -221,10 +221,11 @@ impl StepModel {
             let (v, d1, d2) = b.eval(&c);
             let (mut g0, mut g1, mut g2) =
                 ([0.0; MAX_PARAMS], [0.0; MAX_PARAMS], [0.0; MAX_PARAMS]);
+            let [n0, n1, n2] = b.free_derivatives();
             for f in 0..FREE_COUNT {
-                g0[FREE_COUNT * j + f] = b.value[FIRST_FREE + f];
-                g1[FREE_COUNT * j + f] = b.d1[FIRST_FREE + f] / ts;
-                g2[FREE_COUNT * j + f] = b.d2[FIRST_FREE + f] / (ts * ts);
+                g0[FREE_COUNT * j + f] = n0[f];
+                g1[FREE_COUNT * j + f] = n1[f] / ts;
+                g2[FREE_COUNT * j + f] = n2[f] / (ts * ts);
             }
             th[j] = Dual::new(v, g0);
             thd[j] = Dual::new(d1 / ts, g1);
