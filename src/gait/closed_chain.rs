@@ -77,8 +77,10 @@ impl ClosedChain {
         kin.joint_vel[kin.links][0].val()
     }
 
-    /// r = A x − b at the state `kin` with the friction sign `sign`.
-    pub fn residual<S: Real>(&self, kin: &Kin<S>, sign: f64, x: &[f64], r: &mut [S]) {
+    /// r = A x − b at the state `kin` with the friction sign `sign` (a
+    /// number in [−1, 1]; a function of the state when friction is
+    /// smoothed, see [`super::step_model::Friction`]).
+    pub fn residual<S: Real>(&self, kin: &Kin<S>, sign: S, x: &[f64], r: &mut [S]) {
         let k = kin.links;
         let (m, half, inertia) = (
             self.link.mass_kg,
@@ -86,7 +88,12 @@ impl ClosedChain {
             self.link.izz_kg_m2,
         );
         let d = self.mechanism.driven_joints();
-        let force = |i: usize| [x[self.force_index(i)], x[self.force_index(i) + 1]];
+        let force = |i: usize| {
+            [
+                S::cst(x[self.force_index(i)]),
+                S::cst(x[self.force_index(i) + 1]),
+            ]
+        };
         let torque = |j: usize| {
             if j >= 1 && j <= d {
                 x[self.torque_index(j)]
@@ -95,28 +102,28 @@ impl ClosedChain {
             }
         };
         let normal = x[self.normal_index()];
-        let friction = -self.mu * sign * normal;
+        let friction = sign.scale(-self.mu * normal);
         for i in 1..=k {
             let f_in = force(i);
             let g_out = if i < self.force_pairs() {
                 force(i + 1)
             } else {
-                [-friction, -normal]
+                [-friction, S::cst(-normal)]
             };
             let a = kin.centroid_acc[i - 1];
             let (s, c) = (kin.sin_phi[i - 1], kin.cos_phi[i - 1]);
             let row = 3 * (i - 1);
-            r[row] = S::cst(f_in[0] - g_out[0]) - a[0].scale(m);
-            r[row + 1] = S::cst(f_in[1] - g_out[1] - m * GRAVITY_M_S2) - a[1].scale(m);
-            r[row + 2] = S::cst(torque(i) - torque(i + 1)) + s.scale(half * (f_in[0] + g_out[0]))
-                - c.scale(half * (f_in[1] + g_out[1]))
+            r[row] = f_in[0] - g_out[0] - a[0].scale(m);
+            r[row + 1] = f_in[1] - g_out[1] - (a[1] + S::cst(GRAVITY_M_S2)).scale(m);
+            r[row + 2] = S::cst(torque(i) - torque(i + 1)) + (s * (f_in[0] + g_out[0])).scale(half)
+                - (c * (f_in[1] + g_out[1])).scale(half)
                 - kin.alpha[i - 1].scale(inertia);
         }
         if self.mechanism == Mechanism::M3 {
             let f = force(5);
             let a = kin.joint_acc[k];
-            r[12] = S::cst(f[0] + friction) - a[0].scale(self.flat_mass_kg);
-            r[13] = S::cst(f[1] + normal - self.flat_mass_kg * GRAVITY_M_S2)
+            r[12] = f[0] + friction - a[0].scale(self.flat_mass_kg);
+            r[13] = f[1] + S::cst(normal - self.flat_mass_kg * GRAVITY_M_S2)
                 - a[1].scale(self.flat_mass_kg);
         }
     }

@@ -36,6 +36,8 @@ pub trait Real:
     fn sqrt(self) -> Self;
     /// Multiplication by a plain number.
     fn scale(self, k: f64) -> Self;
+    /// Hyperbolic tangent.
+    fn tanh(self) -> Self;
 }
 
 impl Real for f64 {
@@ -59,6 +61,9 @@ impl Real for f64 {
     }
     fn scale(self, k: f64) -> Self {
         self * k
+    }
+    fn tanh(self) -> Self {
+        f64::tanh(self)
     }
 }
 
@@ -164,6 +169,10 @@ impl Real for Dual {
     fn scale(self, k: f64) -> Self {
         self.chain(self.v * k, k)
     }
+    fn tanh(self) -> Self {
+        let t = self.v.tanh();
+        self.chain(t, 1.0 - t * t)
+    }
 }
 
 #[cfg(test)]
@@ -179,9 +188,9 @@ mod tests {
     #[test]
     fn dual_derivatives_match_calculus() {
         let x = seed(0.3);
-        let f = (x.sin() * x.cos() + x.asin()) / (x * x + Dual::cst(1.0)).sqrt();
+        let f = (x.sin() * x.cos() + x.asin()) / (x * x + Dual::cst(1.0)).sqrt() + x.tanh();
         let h = 1e-6;
-        let g = |x: f64| (x.sin() * x.cos() + x.asin()) / (x * x + 1.0).sqrt();
+        let g = |x: f64| (x.sin() * x.cos() + x.asin()) / (x * x + 1.0).sqrt() + x.tanh();
         let fd = (g(0.3 + h) - g(0.3 - h)) / (2.0 * h);
         assert!((f.d[0] - fd).abs() < 1e-8, "{} vs {}", f.d[0], fd);
         assert!((f.v - g(0.3)).abs() < 1e-15);

@@ -11,7 +11,8 @@
 //! from evaluating the residual with dual-number kinematics: the derivatives
 //! of the B-spline basis, the passive-joint constraint and the outward
 //! recursion are carried exactly. The Coulomb sign is piecewise constant and
-//! held fixed. The open chain needs no solve: its torques are dual numbers.
+//! held fixed; a smoothed friction law is differentiated through the
+//! sliding speed. The open chain needs no solve: its torques are dual numbers.
 
 use super::constraints::ConstraintKind;
 use super::dual::{Dual, Real, MAX_PARAMS};
@@ -87,7 +88,9 @@ impl StepModel {
             }
             let lambda = fw.lu[m].solve_transpose(&g);
             let mut r = [Dual::cst(0.0); MAX_N];
-            chain.residual(&fw.kin[m], fw.sign[m], &fw.x[m][..n], &mut r[..n]);
+            let kin = &fw.kin[m];
+            let sign = self.friction.sign(kin.joint_vel[kin.links][0]);
+            chain.residual(kin, sign, &fw.x[m][..n], &mut r[..n]);
             for e in 0..n {
                 if lambda[e] != 0.0 {
                     for q in 0..n_p {

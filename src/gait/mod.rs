@@ -51,7 +51,7 @@ pub use constraints::{ConstraintKind, Violation};
 pub use error::GaitError;
 pub use gait_run::{evaluate_gait, optimise_gait, GaitResult, Step1Choice, StepOutcome};
 pub use optimise::{optimise_step, optimise_step_from, OptimiseOptions, Optimised, StartKind};
-pub use step_model::{StepModel, StepResult};
+pub use step_model::{Friction, StepModel, StepResult};
 pub use steps::{gait_steps, Mechanism, StepPlan};
 
 use serde::Serialize;

@@ -25,11 +25,15 @@
 //! search that runs into a switch that raises the effort backs off and the
 //! subproblem ends as stalled (see [`super::lbfgs`]). The result is a local
 //! minimum of the piecewise-smooth effort, always evaluated with the true
-//! model. (Holding the signs fixed per subproblem was tried and gave worse
-//! true efforts.)
+//! model. To get near a good minimum before that, the optimiser first
+//! solves the same problem with sign(v) replaced by tanh(v/ε) for
+//! ε = 1e-2 and 1e-3 m/s (a homotopy; each stage starts where the last
+//! ended, with its multipliers and penalty), then with the true law. Every iterate is judged with the true
+//! model and the best feasible one is returned. (Holding the signs fixed
+//! per subproblem was tried and gave worse true efforts.)
 
 use super::lbfgs::{Objective, ProjectedLbfgs};
-use super::step_model::{StepModel, StepResult};
+use super::step_model::{Friction, StepModel, StepResult};
 use serde::Serialize;
 
 /// How the optimiser started.
@@ -49,7 +53,8 @@ pub enum StartKind {
 }
 
 /// Settings. Defaults: 30 outer iterations, ρ₀ = 10, scaled constraint
-/// tolerance 1e-9, inner [`ProjectedLbfgs::default`].
+/// tolerance 1e-7 (below every report tolerance), inner
+/// [`ProjectedLbfgs::default`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct OptimiseOptions {
     /// Outer (multiplier) iterations.
@@ -67,7 +72,7 @@ impl Default for OptimiseOptions {
         OptimiseOptions {
             max_outer: 30,
             rho0: 10.0,
-            feasibility_tol: 1e-9,
+            feasibility_tol: 1e-7,
             inner: ProjectedLbfgs::default(),
         }
     }
@@ -200,31 +205,116 @@ fn optimise_from(
         (p, kind)
     };
     let effort_start = model.effort(&start);
+    let effort_scale = effort_start.filter(|&e| e > 0.0).unwrap_or(1.0);
+    // Best point seen under the true model: feasible with the lowest
+    // effort, else least violated.
+    let mut best = (start.clone(), score(model, &start, opts.feasibility_tol));
+    let mut counts = Counts {
+        iterations,
+        evaluations,
+        outer: 0,
+    };
+    let mut multipliers = (Vec::new(), opts.rho0);
+    let mut p = start;
+    // Homotopy on the friction law: smoothed stages, then the true model.
+    for friction in FRICTION_STAGES_M_S
+        .iter()
+        .map(|&eps| Friction::Smoothed(eps))
+        .chain([Friction::Coulomb])
+    {
+        let stage = model.with_friction(friction);
+        // The wider smoothed stages only need to get close: looser
+        // subproblems; the last smoothed stage and the true one are solved
+        // to the full tolerances.
+        let stage_opts = match friction {
+            Friction::Smoothed(eps) if eps > FRICTION_STAGES_M_S[FRICTION_STAGES_M_S.len() - 1] => {
+                OptimiseOptions {
+                    max_outer: opts.max_outer.min(5),
+                    inner: ProjectedLbfgs {
+                        f_tol: opts.inner.f_tol.max(1e-8),
+                        pg_tol: opts.inner.pg_tol.max(1e-5),
+                        max_iters: opts.inner.max_iters.min(50),
+                        ..opts.inner
+                    },
+                    ..*opts
+                }
+            }
+            _ => *opts,
+        };
+        p = augmented_lagrangian(
+            &stage,
+            model,
+            p,
+            effort_scale,
+            &stage_opts,
+            &mut multipliers,
+            &mut best,
+            &mut counts,
+        );
+    }
+    // Hand back the best point seen (never worse than a feasible start).
+    let p = best.0;
+    let result = model.evaluate(&p);
+    Optimised {
+        start: start_kind,
+        effort_straight_n2m2s: effort_straight,
+        effort_start_n2m2s: effort_start,
+        effort_end_n2m2s: result.effort_n2m2s,
+        iterations: counts.iterations,
+        outer_iterations: counts.outer,
+        evaluations: counts.evaluations,
+        constraints_satisfied: result.feasible(),
+        params: p,
+        result,
+    }
+}
+
+/// Smoothing widths of the friction homotopy, m/s (sliding speeds of the
+/// reference gait are of order 0.1 m/s).
+const FRICTION_STAGES_M_S: [f64; 2] = [1e-2, 1e-3];
+
+/// Work done, summed over stages.
+struct Counts {
+    iterations: usize,
+    evaluations: usize,
+    outer: usize,
+}
+
+/// One augmented-Lagrangian run on `stage` from `p` and the `multipliers`
+/// (λ, ρ) left by the previous stage; every iterate is judged under the
+/// true model `judge` and kept in `best` if better.
+fn augmented_lagrangian(
+    stage: &StepModel,
+    judge: &StepModel,
+    mut p: Vec<f64>,
+    effort_scale: f64,
+    opts: &OptimiseOptions,
+    multipliers: &mut (Vec<f64>, f64),
+    best: &mut (Vec<f64>, f64),
+    counts: &mut Counts,
+) -> Vec<f64> {
+    let (lo, hi) = stage.bounds();
     let mut al = Lagrangian {
-        model,
-        lambda: Vec::new(),
-        rho: opts.rho0,
-        effort_scale: effort_start.filter(|&e| e > 0.0).unwrap_or(1.0),
+        model: stage,
+        lambda: std::mem::take(&mut multipliers.0),
+        rho: multipliers.1,
+        effort_scale,
         phase_one: false,
         evaluations: 0,
     };
-    let mut p = start.clone();
-    let mut outer = 0;
     let mut previous = f64::INFINITY;
-    // Best point seen: feasible with the lowest effort, else least violated.
-    let mut best = (start.clone(), score(model, &start, opts.feasibility_tol));
     for _ in 0..opts.max_outer {
-        outer += 1;
+        counts.outer += 1;
         let Some(run) = opts.inner.minimise(&mut al, &p, &lo, &hi) else {
             break;
         };
-        iterations += run.iterations;
+        counts.iterations += run.iterations;
         p = run.x;
-        let Ok(fw) = model.forward(&p) else { break };
+        let Ok(fw) = stage.forward(&p) else { break };
         let worst = fw.constraints.iter().fold(0.0f64, |m, c| m.max(c.value));
-        let here = score(model, &p, opts.feasibility_tol);
+        let here = score(judge, &p, opts.feasibility_tol);
         if here < best.1 {
-            best = (p.clone(), here);
+            *best = (p.clone(), here);
         }
         for (l, c) in al.lambda.iter_mut().zip(&fw.constraints) {
             *l = (*l + al.rho * c.value).max(0.0);
@@ -239,22 +329,9 @@ fn optimise_from(
         }
         previous = worst;
     }
-    evaluations += al.evaluations;
-    // Hand back the best point seen (never worse than a feasible start).
-    let p = best.0;
-    let result = model.evaluate(&p);
-    Optimised {
-        start: start_kind,
-        effort_straight_n2m2s: effort_straight,
-        effort_start_n2m2s: effort_start,
-        effort_end_n2m2s: result.effort_n2m2s,
-        iterations,
-        outer_iterations: outer,
-        evaluations,
-        constraints_satisfied: result.feasible(),
-        params: p,
-        result,
-    }
+    counts.evaluations += al.evaluations;
+    *multipliers = (al.lambda, al.rho);
+    p
 }
 
 /// Ranks points: feasible ones by effort (below 1e300), others by their

@@ -17,6 +17,27 @@ use super::steps::{Mechanism, StepPlan};
 use super::{GaitParams, GRAVITY_M_S2};
 use serde::Serialize;
 
+/// The friction law at the sliding contact.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Friction {
+    /// The spec's Coulomb law: sign(v), 0 for |v| < 1e-12 m/s. Every
+    /// reported result uses it.
+    Coulomb,
+    /// tanh(v / ε) in place of sign(v), ε in m/s: a smooth stand-in the
+    /// optimiser uses on the way (homotopy), never for reported results.
+    Smoothed(f64),
+}
+
+impl Friction {
+    /// The sign factor at sliding speed `v` (m/s).
+    pub fn sign<S: Real>(self, v: S) -> S {
+        match self {
+            Friction::Coulomb => S::cst(sliding_sign(v.val())),
+            Friction::Smoothed(eps) => v.scale(1.0 / eps).tanh(),
+        }
+    }
+}
+
 /// A step ready to be evaluated and optimised.
 #[derive(Debug, Clone)]
 pub struct StepModel {
@@ -24,6 +45,8 @@ pub struct StepModel {
     pub plan: StepPlan,
     /// The gait parameters.
     pub params: GaitParams,
+    /// The friction law (Coulomb unless the optimiser smooths it).
+    pub friction: Friction,
     basis: Vec<Basis>,
 }
 
@@ -150,7 +173,16 @@ impl StepModel {
         StepModel {
             plan,
             params,
+            friction: Friction::Coulomb,
             basis,
+        }
+    }
+
+    /// The same step under another friction law.
+    pub fn with_friction(&self, friction: Friction) -> StepModel {
+        StepModel {
+            friction,
+            ..self.clone()
         }
     }
 
@@ -268,7 +300,7 @@ impl StepModel {
             self.kinematic_constraints(m, &kin, &mut fw.constraints);
             if mech.is_closed() {
                 let kv = value_kin(&kin);
-                let sign = sliding_sign(chain.slide_velocity(&kv));
+                let sign = self.friction.sign(kv.joint_vel[kv.links][0]);
                 fw.lu.push(Lu::zeroed(chain.size()));
                 let lu = fw.lu.last_mut().expect("just pushed");
                 let x = chain

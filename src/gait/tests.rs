@@ -381,7 +381,7 @@ fn random_points(model: &StepModel, rng: &mut Rng, count: usize, h: f64) -> Vec<
                 x[q] += dh;
                 model
                     .forward(&x)
-                    .map(|f| f.sign == fw.sign)
+                    .map(|f| model.friction != Friction::Coulomb || f.sign == fw.sign)
                     .unwrap_or(false)
             })
         });
@@ -714,4 +714,32 @@ fn bad_parameters_are_rejected_with_the_field_named() {
         assert!(e.starts_with(field), "{e}");
     }
     assert!(r.validate().is_ok());
+}
+
+#[test]
+fn smoothed_friction_gradient_matches_central_differences() {
+    // The optimiser's homotopy stages differentiate through tanh(v/ε).
+    let mut rng = Rng(123);
+    let h = 1e-6;
+    for model in all_models(GaitParams::reference()) {
+        let model = model.with_friction(Friction::Smoothed(1e-2));
+        for p in random_points(&model, &mut rng, 2, h) {
+            let (_, g) = model.effort_and_gradient(&p).unwrap();
+            let fd: Vec<f64> = (0..p.len())
+                .map(|q| {
+                    let (mut a, mut b) = (p.clone(), p.clone());
+                    a[q] += h;
+                    b[q] -= h;
+                    (model.effort(&a).unwrap() - model.effort(&b).unwrap()) / (2.0 * h)
+                })
+                .collect();
+            let e = relative_error(&g, &fd);
+            assert!(
+                e < 1e-6,
+                "step {} {:?}: relative error {e:e}",
+                model.plan.step,
+                model.plan.mechanism
+            );
+        }
+    }
 }
