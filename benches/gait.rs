@@ -56,6 +56,13 @@ fn optimise_cycle(c: &mut Criterion) {
         });
     }
     let params = GaitParams::reference();
+    let fast = OptimiseOptions {
+        friction_homotopy: false,
+        ..opts
+    };
+    group.bench_function("reference_without_friction_homotopy", |b| {
+        b.iter(|| optimise_gait(black_box(&params), &[], Step1Choice::Closed, &fast).unwrap())
+    });
     group.bench_function("reference_best_of_open_and_closed", |b| {
         b.iter(|| optimise_gait(black_box(&params), &[], Step1Choice::Best, &opts).unwrap())
     });

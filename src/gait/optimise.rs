@@ -65,6 +65,9 @@ pub struct OptimiseOptions {
     pub feasibility_tol: f64,
     /// Inner solver.
     pub inner: ProjectedLbfgs,
+    /// Run the smoothed-friction stages before the true model (slower,
+    /// markedly lower and more consistent optima). Default on.
+    pub friction_homotopy: bool,
 }
 
 impl Default for OptimiseOptions {
@@ -74,6 +77,7 @@ impl Default for OptimiseOptions {
             rho0: 10.0,
             feasibility_tol: 1e-7,
             inner: ProjectedLbfgs::default(),
+            friction_homotopy: true,
         }
     }
 }
@@ -217,7 +221,12 @@ fn optimise_from(
     let mut multipliers = (Vec::new(), opts.rho0);
     let mut p = start;
     // Homotopy on the friction law: smoothed stages, then the true model.
-    for friction in FRICTION_STAGES_M_S
+    let smoothed: &[f64] = if opts.friction_homotopy {
+        &FRICTION_STAGES_M_S
+    } else {
+        &[]
+    };
+    for friction in smoothed
         .iter()
         .map(|&eps| Friction::Smoothed(eps))
         .chain([Friction::Coulomb])

@@ -501,8 +501,18 @@ fn constraint_gradients_match_central_differences() {
 
 #[test]
 fn optimiser_lowers_every_reference_step_from_a_feasible_straight_start() {
-    for model in all_models(GaitParams::reference()) {
-        let o = optimise_step(&model, &OptimiseOptions::default());
+    let with_and_without_homotopy = [
+        OptimiseOptions::default(),
+        OptimiseOptions {
+            friction_homotopy: false,
+            ..Default::default()
+        },
+    ];
+    for (model, opts) in all_models(GaitParams::reference())
+        .into_iter()
+        .flat_map(|m| with_and_without_homotopy.map(|o| (m.clone(), o)))
+    {
+        let o = optimise_step(&model, &opts);
         assert_eq!(o.start, StartKind::StraightLine, "step {}", model.plan.step);
         assert!(
             o.constraints_satisfied,
