@@ -10,6 +10,7 @@ mod build;
 mod catalog;
 pub mod check;
 mod design_flags;
+mod gait;
 
 pub use design_flags::DesignFlags;
 
@@ -34,6 +35,8 @@ pub enum Command {
     /// Run the design checks: range of motion, linkage, cross-section,
     /// walls and clearances, moldability, machinability.
     Check(check::CheckArgs),
+    /// Optimise (or evaluate) the rectilinear gait: torques, effort, speed.
+    Gait(gait::GaitArgs),
 }
 
 /// A failure with its exit code; the message is printed once, prefixed
@@ -88,6 +91,7 @@ pub fn run(cli: Cli) -> i32 {
         Command::Build(args) => build::run(args),
         Command::Catalog(args) => catalog::run(args),
         Command::Check(args) => check::run(args),
+        Command::Gait(args) => gait::run(args),
     };
     match result {
         Ok(()) => 0,

@@ -1,0 +1,267 @@
+//! The closed chains M1, M2 and M3: Newton and Euler for every moving link
+//! at one sample, as a linear system A(φ) x = b(φ, φ̇, φ̈) in the joint
+//! forces, the normal force and the driven torques (gait-model.md,
+//! "Dynamics"; 9×9, 12×12, 14×14).
+//!
+//! Unknowns x: F_(i−1)i (x, y) for i = 1..=k' (k' = k, plus the joint into
+//! the flat group in M3), then F_R, then τ_1..τ_d. Passive joints carry zero
+//! torque. For link i, with G_i the force it exerts on link i + 1 (for the
+//! last link of M1/M2 the ground contact enters as G_k = −(F_fr, F_R)):
+//!
+//!   F_(i−1)i − G_i = m (a_ci + g ŷ)
+//!   τ_i − τ_(i+1) + (l/2) sin φ_i (F_(i−1)i,x + G_i,x)
+//!                 − (l/2) cos φ_i (F_(i−1)i,y + G_i,y) = I φ̈_i
+//!
+//! and in M3 the flat group of mass m_f: F_45 + (F_fr, F_R) = m_f (a_5 + g ŷ).
+//! Coulomb friction F_fr = −μ F_R sign(v_slide,x), sign(v) = 0 for
+//! |v| < 1e-12 m/s, keeps the system linear at each sample.
+//!
+//! The equations are written once, as the residual r(x) = A x − b, generic
+//! over [`Real`]; A and b are read off r in plain numbers, and the gradient
+//! uses ∂r/∂p at fixed x with dual numbers (see [`super::gradient`]).
+
+use super::dual::Real;
+use super::kinematics::Kin;
+use super::lu::{Lu, MAX_N};
+use super::steps::Mechanism;
+use super::{LinkParams, GRAVITY_M_S2};
+
+/// Sliding speeds below this count as at rest (m/s), per the spec.
+pub const REST_SPEED_M_S: f64 = 1e-12;
+
+/// Coulomb sign with the spec's dead zone.
+pub fn sliding_sign(v_m_s: f64) -> f64 {
+    if v_m_s.abs() < REST_SPEED_M_S {
+        0.0
+    } else {
+        v_m_s.signum()
+    }
+}
+
+/// What the equations need beyond the kinematics.
+#[derive(Debug, Clone, Copy)]
+pub struct ClosedChain {
+    /// The mechanism (M1, M2 or M3).
+    pub mechanism: Mechanism,
+    /// The moving links.
+    pub link: LinkParams,
+    /// Mass of the flat sliding group (M3), kg.
+    pub flat_mass_kg: f64,
+    /// Coulomb coefficient μ.
+    pub mu: f64,
+}
+
+impl ClosedChain {
+    /// Force pairs k' among the unknowns.
+    pub fn force_pairs(&self) -> usize {
+        self.mechanism.rigid_links() + usize::from(self.mechanism == Mechanism::M3)
+    }
+    /// Index of F_(i−1)i,x (i 1-based).
+    pub fn force_index(&self, i: usize) -> usize {
+        2 * (i - 1)
+    }
+    /// Index of F_R.
+    pub fn normal_index(&self) -> usize {
+        2 * self.force_pairs()
+    }
+    /// Index of τ_j (j 1-based, driven).
+    pub fn torque_index(&self, j: usize) -> usize {
+        2 * self.force_pairs() + j
+    }
+    /// Size of the system.
+    pub fn size(&self) -> usize {
+        self.mechanism.unknowns()
+    }
+    /// The sliding contact's velocity along x, m/s.
+    pub fn slide_velocity<S: Real>(&self, kin: &Kin<S>) -> f64 {
+        kin.joint_vel[kin.links][0].val()
+    }
+
+    /// r = A x − b at the state `kin` with the friction sign `sign` (a
+    /// number in [−1, 1]; a function of the state when friction is
+    /// smoothed, see [`super::step_model::Friction`]).
+    pub fn residual<S: Real>(&self, kin: &Kin<S>, sign: S, x: &[f64], r: &mut [S]) {
+        let k = kin.links;
+        let (m, half, inertia) = (
+            self.link.mass_kg,
+            0.5 * self.link.length_m,
+            self.link.izz_kg_m2,
+        );
+        let d = self.mechanism.driven_joints();
+        let force = |i: usize| {
+            [
+                S::cst(x[self.force_index(i)]),
+                S::cst(x[self.force_index(i) + 1]),
+            ]
+        };
+        let torque = |j: usize| {
+            if j >= 1 && j <= d {
+                x[self.torque_index(j)]
+            } else {
+                0.0
+            }
+        };
+        let normal = x[self.normal_index()];
+        let friction = sign.scale(-self.mu * normal);
+        for i in 1..=k {
+            let f_in = force(i);
+            let g_out = if i < self.force_pairs() {
+                force(i + 1)
+            } else {
+                [-friction, S::cst(-normal)]
+            };
+            let a = kin.centroid_acc[i - 1];
+            let (s, c) = (kin.sin_phi[i - 1], kin.cos_phi[i - 1]);
+            let row = 3 * (i - 1);
+            r[row] = f_in[0] - g_out[0] - a[0].scale(m);
+            r[row + 1] = f_in[1] - g_out[1] - (a[1] + S::cst(GRAVITY_M_S2)).scale(m);
+            r[row + 2] = S::cst(torque(i) - torque(i + 1)) + (s * (f_in[0] + g_out[0])).scale(half)
+                - (c * (f_in[1] + g_out[1])).scale(half)
+                - kin.alpha[i - 1].scale(inertia);
+        }
+        if self.mechanism == Mechanism::M3 {
+            let f = force(5);
+            let a = kin.joint_acc[k];
+            r[12] = f[0] + friction - a[0].scale(self.flat_mass_kg);
+            r[13] = f[1] + S::cst(normal - self.flat_mass_kg * GRAVITY_M_S2)
+                - a[1].scale(self.flat_mass_kg);
+        }
+    }
+
+    /// A and b, read off the residual: b = −r(0), column j of A = r(e_j) + b
+    /// (the slow, obviously right way; [`ClosedChain::assemble_into`] is
+    /// checked against it).
+    pub fn assemble_by_probing(
+        &self,
+        kin: &Kin<f64>,
+        sign: f64,
+    ) -> ([[f64; MAX_N]; MAX_N], [f64; MAX_N]) {
+        let n = self.size();
+        let mut a = [[0.0; MAX_N]; MAX_N];
+        let mut x = [0.0; MAX_N];
+        let mut r = [0.0; MAX_N];
+        self.residual(kin, sign, &x[..n], &mut r[..n]);
+        let mut b = [0.0; MAX_N];
+        for i in 0..n {
+            b[i] = -r[i];
+        }
+        for j in 0..n {
+            x[j] = 1.0;
+            self.residual(kin, sign, &x[..n], &mut r[..n]);
+            x[j] = 0.0;
+            for i in 0..n {
+                a[i][j] = r[i] + b[i];
+            }
+        }
+        (a, b)
+    }
+
+    /// Writes the coefficients of [`ClosedChain::residual`] into `a`
+    /// (zeroed by the caller) and returns b = −r(0).
+    pub fn assemble_into(
+        &self,
+        kin: &Kin<f64>,
+        sign: f64,
+        a: &mut [[f64; MAX_N]; MAX_N],
+    ) -> [f64; MAX_N] {
+        let n = self.size();
+        let mut r = [0.0; MAX_N];
+        self.residual(kin, sign, &[0.0; MAX_N][..n], &mut r[..n]);
+        let mut b = [0.0; MAX_N];
+        for i in 0..n {
+            b[i] = -r[i];
+        }
+        let half = 0.5 * self.link.length_m;
+        let d = self.mechanism.driven_joints();
+        let normal = self.normal_index();
+        let mu_sign = self.mu * sign;
+        for i in 1..=kin.links {
+            let row = 3 * (i - 1);
+            let (s, c) = (kin.sin_phi[i - 1], kin.cos_phi[i - 1]);
+            let fi = self.force_index(i);
+            a[row][fi] = 1.0;
+            a[row + 1][fi + 1] = 1.0;
+            a[row + 2][fi] = half * s;
+            a[row + 2][fi + 1] = -half * c;
+            if i < self.force_pairs() {
+                let fo = self.force_index(i + 1);
+                a[row][fo] = -1.0;
+                a[row + 1][fo + 1] = -1.0;
+                a[row + 2][fo] = half * s;
+                a[row + 2][fo + 1] = -half * c;
+            } else {
+                // Contact as G = (μ sign F_R, −F_R).
+                a[row][normal] = -mu_sign;
+                a[row + 1][normal] = 1.0;
+                a[row + 2][normal] = half * s * mu_sign + half * c;
+            }
+            if i <= d {
+                a[row + 2][self.torque_index(i)] = 1.0;
+            }
+            if i < d {
+                a[row + 2][self.torque_index(i + 1)] = -1.0;
+            }
+        }
+        if self.mechanism == Mechanism::M3 {
+            let f5 = self.force_index(5);
+            a[12][f5] = 1.0;
+            a[12][normal] = -mu_sign;
+            a[13][f5 + 1] = 1.0;
+            a[13][normal] = 1.0;
+        }
+        b
+    }
+
+    /// Solves one sample: the factorisation (kept for the gradient) and x.
+    pub fn solve(&self, kin: &Kin<f64>, sign: f64) -> Option<(Lu, [f64; MAX_N])> {
+        let mut lu = Lu::zeroed(self.size());
+        let x = self.solve_into(kin, sign, &mut lu)?;
+        Some((lu, x))
+    }
+
+    /// As [`ClosedChain::solve`], factorising into `lu` (a [`Lu::zeroed`]
+    /// of the system's size) in place.
+    pub fn solve_into(&self, kin: &Kin<f64>, sign: f64, lu: &mut Lu) -> Option<[f64; MAX_N]> {
+        let b = self.assemble_into(kin, sign, lu.matrix_mut());
+        lu.factor_in_place().then(|| lu.solve(&b))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::gait::kinematics::kinematics;
+
+    #[test]
+    fn direct_assembly_matches_probing_the_residual() {
+        let link = LinkParams::thin_rod(0.015, 0.14);
+        for mechanism in [Mechanism::M1, Mechanism::M2, Mechanism::M3] {
+            for sign in [-1.0, 0.0, 1.0] {
+                let chain = ClosedChain {
+                    mechanism,
+                    link,
+                    flat_mass_kg: 0.03,
+                    mu: 0.4,
+                };
+                let th = [0.3, -0.2, -0.4];
+                let kin =
+                    kinematics::<f64>(mechanism, 0.14, &th, &[0.5, -1.0, 0.7], &[2.0, -3.0, 1.0])
+                        .unwrap();
+                let (a0, b0) = chain.assemble_by_probing(&kin, sign);
+                let mut a = [[0.0; MAX_N]; MAX_N];
+                let b = chain.assemble_into(&kin, sign, &mut a);
+                for i in 0..chain.size() {
+                    assert!((b[i] - b0[i]).abs() < 1e-15);
+                    for j in 0..MAX_N {
+                        assert!(
+                            (a[i][j] - a0[i][j]).abs() < 1e-15,
+                            "{mechanism:?} A[{i}][{j}]: {} vs {}",
+                            a[i][j],
+                            a0[i][j]
+                        );
+                    }
+                }
+            }
+        }
+    }
+}
