@@ -370,9 +370,14 @@ fn summary(g: &GaitResult) -> String {
             fmt_list(&r.rms_torque_nm()),
         );
         if let Some(opt) = &s.optimisation {
+            let e = |v: Option<f64>| v.map_or("undefined".to_string(), |v| format!("{v:.5e}"));
             o += &format!(
-                "    optimiser: start {:?}, {} iterations, effort {:?} -> {:?} N²m²s\n",
-                opt.start, opt.iterations, opt.effort_start_n2m2s, opt.effort_end_n2m2s
+                "    optimiser: start {:?}, {} iterations, effort {} -> {} N²m²s, constraints {}\n",
+                opt.start,
+                opt.iterations,
+                e(opt.effort_start_n2m2s),
+                e(opt.effort_end_n2m2s),
+                if opt.constraints_satisfied { "satisfied" } else { "VIOLATED" }
             );
         }
     }
