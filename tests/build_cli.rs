@@ -334,3 +334,44 @@ fn mass_feed_joint_range_comes_from_the_checks() {
         "{pitch} vs ROM {rom_min}"
     );
 }
+
+#[test]
+fn the_gait_reads_the_built_link_and_its_usable_range() {
+    let dir = build_reference("build_then_gait");
+    let m = mass_json(&dir);
+    let feed = dir.join("reports/mass.json");
+    let out = modgen(&[
+        "gait",
+        "--mass-feed",
+        feed.to_str().unwrap(),
+        "--steps",
+        "1",
+        "--json",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let g: Value = serde_json::from_slice(&out.stdout).unwrap();
+    let model = &g["model"];
+    assert_eq!(
+        model["link_mass_kg"].as_f64(),
+        m["link"]["mass_kg"].as_f64()
+    );
+    assert_eq!(
+        model["link_length_m"].as_f64(),
+        m["link"]["length_m"].as_f64()
+    );
+    assert_eq!(
+        model["link_izz_kg_m2"].as_f64(),
+        m["link"]["izz_kg_m2"].as_f64()
+    );
+    let range = m["joint_range_deg"]["pitch"].as_f64().unwrap().to_radians();
+    assert!((model["joint_range_rad"].as_f64().unwrap() - range).abs() < 1e-12);
+    // The computed link is several times the 15 g guess, and so are the torques.
+    let guess = modgen(&["gait", "--steps", "1", "--json"]);
+    let g0: Value = serde_json::from_slice(&guess.stdout).unwrap();
+    let peak = |v: &Value| v["steps"][0]["peak_torque_nm"][0].as_f64().unwrap();
+    assert!(peak(&g) > 3.0 * peak(&g0), "{} vs {}", peak(&g), peak(&g0));
+}
