@@ -127,8 +127,8 @@ fn lug_bands(l: &Layout) -> [[f64; 2]; 2] {
 fn lever_boss(l: &Layout, p: [f64; 3]) -> Result<(Mesh, HolePlan), GeometryError> {
     let side = p[1].signum();
     let face = side * (l.y_rod.abs() - 3.0);
-    // As deep across as the bracket (and into the side wall): never a stub
-    // thinner than a wall.
+    // As deep across as the bracket (and into the side wall): no part of it
+    // is thinner than a wall.
     let wall = face - side * (l.wall + 0.3);
     let boss = cylinder_between(
         Axis::Y,
