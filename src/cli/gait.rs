@@ -3,6 +3,7 @@
 //! document, and writes the optional CSV time series atomically.
 
 use super::{print_json, CliError};
+use crate::export::{write_atomically, OutputFile};
 use crate::gait::bspline::CONTROL_COUNT;
 use crate::gait::gait_run::StepControls;
 use crate::gait::{
@@ -434,18 +435,17 @@ fn csv_text(s: &StepOutcome) -> String {
     out
 }
 
-/// Writes DIR/stepN.csv per step, each through a temporary file and a rename.
+/// Writes DIR/stepN.csv per step, atomically (the export stage's writer).
 fn write_csv(dir: &Path, g: &GaitResult) -> Result<(), CliError> {
-    let fail = |what: &str, p: &Path, e: std::io::Error| {
-        CliError::Failed(format!("csv: cannot {what} {}: {e}", p.display()))
-    };
-    std::fs::create_dir_all(dir).map_err(|e| fail("create", dir, e))?;
-    for s in &g.steps {
-        let name = format!("step{}.csv", s.result.step);
-        let target = dir.join(&name);
-        let temp = dir.join(format!(".{name}.tmp"));
-        std::fs::write(&temp, csv_text(s)).map_err(|e| fail("write", &temp, e))?;
-        std::fs::rename(&temp, &target).map_err(|e| fail("rename into", &target, e))?;
-    }
+    let files: Vec<OutputFile> = g
+        .steps
+        .iter()
+        .map(|s| OutputFile {
+            path: format!("step{}.csv", s.result.step).into(),
+            bytes: csv_text(s).into_bytes(),
+        })
+        .collect();
+    write_atomically(dir, &files)
+        .map_err(|e| CliError::Failed(format!("csv: cannot write: {e}")))?;
     Ok(())
 }
