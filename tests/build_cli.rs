@@ -375,3 +375,46 @@ fn the_gait_reads_the_built_link_and_its_usable_range() {
     let peak = |v: &Value| v["steps"][0]["peak_torque_nm"][0].as_f64().unwrap();
     assert!(peak(&g) > 3.0 * peak(&g0), "{} vs {}", peak(&g), peak(&g0));
 }
+
+#[test]
+fn urdf_joint_limits_carry_the_linkage_ratio_and_the_usable_range() {
+    let dir = build_reference("urdf_limits");
+    let urdf = std::fs::read_to_string(dir.join("reports/robot.urdf")).unwrap();
+    let checks: Value =
+        serde_json::from_slice(&std::fs::read(dir.join("reports/checks.json")).unwrap()).unwrap();
+    let m = mass_json(&dir);
+    let pitch = checks["linkages"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|l| l["map"]["axis"] == "pitch")
+        .unwrap();
+    let ratio = pitch["curve"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|s| s["joint_deg"].as_f64() == Some(0.0))
+        .unwrap()["ratio"]
+        .as_f64()
+        .unwrap()
+        .abs();
+    // HS-55 at 4.8 V (the highest rating not above the board's 5 V): 1.1 kg·cm, 0.17 s/60°.
+    let effort = 1.1 * 0.0980665 * ratio;
+    let velocity = std::f64::consts::FRAC_PI_3 / 0.17 / ratio;
+    let line = urdf
+        .lines()
+        .skip_while(|l| !l.contains("name=\"pitch_1\""))
+        .find(|l| l.contains("<limit"))
+        .unwrap();
+    let attr = |name: &str| -> f64 {
+        let i = line.find(&format!("{name}=\"")).unwrap() + name.len() + 2;
+        line[i..].split('"').next().unwrap().parse().unwrap()
+    };
+    assert!((attr("effort") - effort).abs() < 1e-12, "{line}");
+    assert!((attr("velocity") - velocity).abs() < 1e-9, "{line}");
+    let range = m["joint_range_deg"]["pitch"].as_f64().unwrap().to_radians();
+    assert!(
+        (attr("upper") - range).abs() < 1e-12 && (attr("lower") + range).abs() < 1e-12,
+        "{line}"
+    );
+}
