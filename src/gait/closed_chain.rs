@@ -21,7 +21,7 @@
 //! uses ∂r/∂p at fixed x with dual numbers (see [`super::gradient`]).
 
 use super::dual::Real;
-use super::kinematics::Kin;
+use super::kinematics::{Kin, KinBar};
 use super::lu::{Lu, MAX_N};
 use super::steps::Mechanism;
 use super::{LinkParams, GRAVITY_M_S2};
@@ -126,6 +126,57 @@ impl ClosedChain {
             r[13] = f[1] + S::cst(normal - self.flat_mass_kg * GRAVITY_M_S2)
                 - a[1].scale(self.flat_mass_kg);
         }
+    }
+
+    /// Reverse mode of [`ClosedChain::residual`] at fixed x: adds
+    /// ∂(Σ_e w_e r_e)/∂(kinematic quantity) into `bar` and returns
+    /// ∂(Σ_e w_e r_e)/∂sign.
+    pub fn residual_adjoint(
+        &self,
+        kin: &Kin<f64>,
+        sign: f64,
+        x: &[f64],
+        w: &[f64],
+        bar: &mut KinBar,
+    ) -> f64 {
+        let k = kin.links;
+        let (m, half, inertia) = (
+            self.link.mass_kg,
+            0.5 * self.link.length_m,
+            self.link.izz_kg_m2,
+        );
+        let normal = x[self.normal_index()];
+        let mu_n = self.mu * normal;
+        // Contact force as G = (μ F_R sign, −F_R).
+        let contact = [mu_n * sign, -normal];
+        let mut sign_bar = 0.0;
+        for i in 1..=k {
+            let fi = self.force_index(i);
+            let f_in = [x[fi], x[fi + 1]];
+            let is_contact = i >= self.force_pairs();
+            let g_out = if is_contact {
+                contact
+            } else {
+                let fo = self.force_index(i + 1);
+                [x[fo], x[fo + 1]]
+            };
+            let row = 3 * (i - 1);
+            let (s, wr) = (kin.sin_phi[i - 1], w[row + 2]);
+            bar.centroid_acc[i - 1][0] -= m * w[row];
+            bar.centroid_acc[i - 1][1] -= m * w[row + 1];
+            bar.sin_phi[i - 1] += half * (f_in[0] + g_out[0]) * wr;
+            bar.cos_phi[i - 1] -= half * (f_in[1] + g_out[1]) * wr;
+            bar.alpha[i - 1] -= inertia * wr;
+            if is_contact {
+                sign_bar += -mu_n * w[row] + half * s * mu_n * wr;
+            }
+        }
+        if self.mechanism == Mechanism::M3 {
+            bar.joint_acc[k][0] -= self.flat_mass_kg * w[12];
+            bar.joint_acc[k][1] -= self.flat_mass_kg * w[13];
+            sign_bar -= mu_n * w[12];
+        }
+        sign_bar
     }
 
     /// A and b, read off the residual: b = −r(0), column j of A = r(e_j) + b

@@ -71,9 +71,7 @@ pub(crate) struct Sampled {
     pub sample: usize,
     /// Local joint index (0-based) or 0.
     pub joint: usize,
-    /// Scaled value, ≤ 0 when satisfied.
+    /// Scaled value, ≤ 0 when satisfied. The gradient runs backwards
+    /// through the forward pass (see [`super::gradient`]).
     pub value: f64,
-    /// ∂value/∂p for kinematic constraints; force constraints get theirs
-    /// through the adjoint solve.
-    pub grad: [f64; super::dual::MAX_PARAMS],
 }

@@ -7,19 +7,37 @@
 //! depends on x through g = ∂L/∂x, the adjoint λ = A⁻ᵀ g (one transposed
 //! solve reusing the sample's LU factorisation) gives
 //! dL/dp = −λᵀ ∂r/∂p (Nocedal & Wright, *Numerical Optimization*, 2nd ed.,
-//! §8.2 and the reduced-gradient argument of §15.3). ∂r/∂p at fixed x comes
-//! from evaluating the residual with dual-number kinematics: the derivatives
-//! of the B-spline basis, the passive-joint constraint and the outward
-//! recursion are carried exactly. The Coulomb sign is piecewise constant and
-//! held fixed; a smoothed friction law is differentiated through the
-//! sliding speed. The open chain needs no solve: its torques are dual numbers.
+//! §8.2 and the reduced-gradient argument of §15.3). λᵀ ∂r/∂p at fixed x,
+//! and the kinematic constraints' terms, come from one reverse-mode pass
+//! per sample: the residual's adjoint ([`ClosedChain::residual_adjoint`])
+//! gives the adjoints of the kinematic quantities, the reverse of the
+//! kinematics ([`kinematics_adjoint`]: outward recursion, passive joint,
+//! partial sums) those of the driven joint states, and the B-spline basis
+//! (the trajectories are linear in p) those of p. All of it is exact; it
+//! only replaces carrying a nine-component derivative through every
+//! quantity with one backward sweep. The Coulomb sign is piecewise constant
+//! and held fixed; a smoothed friction law is differentiated through the
+//! sliding speed. The open chain needs no solve: its torques are dual
+//! numbers.
+//!
+//! [`ClosedChain::residual_adjoint`]: super::closed_chain::ClosedChain::residual_adjoint
 
 use super::constraints::ConstraintKind;
-use super::dual::{Dual, Real, MAX_PARAMS};
+use super::dual::MAX_PARAMS;
 use super::effort;
+use super::kinematics::{kinematics_adjoint, KinBar, MAX_JOINTS, MAX_LINKS};
 use super::lu::MAX_N;
-use super::step_model::{Forward, StepModel};
+use super::step_model::{Forward, Friction, StepModel};
 use super::GRAVITY_M_S2;
+
+/// Per-sample seeds of the constraint terms: ∂L/∂θ_j and ∂L/∂y_i.
+#[derive(Clone, Copy, Default)]
+struct Seeds {
+    theta: [f64; MAX_JOINTS],
+    height: [f64; MAX_LINKS + 1],
+    normal: f64,
+    any: bool,
+}
 
 impl StepModel {
     /// ∇(effort_weight · J + Σ_i w_i c_i) w.r.t. p, where c_i are the
@@ -31,73 +49,79 @@ impl StepModel {
         let dt = self.dt_s();
         let mut grad = [0.0; MAX_PARAMS];
         // ∂L/∂τ per joint and sample.
-        let mut g_tau = vec![vec![0.0; m_count]; d];
+        let mut g_tau = vec![[0.0; 3]; m_count];
+        let mut scratch = vec![0.0; m_count];
         for j in 0..d {
-            effort::joint_effort_gradient(&fw.torque_nm[j], dt, &mut g_tau[j]);
-            g_tau[j].iter_mut().for_each(|v| *v *= effort_weight);
+            effort::joint_effort_gradient(&fw.torque_nm[j], dt, &mut scratch);
+            for (g, v) in g_tau.iter_mut().zip(&scratch) {
+                g[j] = v * effort_weight;
+            }
         }
-        // Direct constraint terms; force terms collected per sample.
-        let mut g_normal = vec![0.0; m_count];
+        // Constraint seeds per sample.
+        let mut seeds = vec![Seeds::default(); m_count];
         let inv_mg = 1.0 / (self.params.link.mass_kg * GRAVITY_M_S2);
+        let inv_l = 1.0 / self.params.link.length_m;
         for (c, &w) in fw.constraints.iter().zip(weights) {
             if w == 0.0 {
                 continue;
             }
-            if c.kind == ConstraintKind::NormalForce {
-                g_normal[c.sample] -= w * inv_mg;
-            } else {
-                for q in 0..n_p {
-                    grad[q] += w * c.grad[q];
+            let s = &mut seeds[c.sample];
+            s.any = true;
+            match c.kind {
+                ConstraintKind::NormalForce => s.normal -= w * inv_mg,
+                ConstraintKind::JointRange => {
+                    let th = fw.kin[c.sample].theta[c.joint];
+                    s.theta[c.joint] += if th >= 0.0 { w } else { -w };
                 }
+                ConstraintKind::GroundClearance => s.height[c.joint] -= w * inv_l,
+                ConstraintKind::AsinDomain | ConstraintKind::RegularSystem => {}
             }
         }
-        if self.plan.mechanism.is_closed() {
-            self.adjoint_terms(fw, &g_tau, &g_normal, &mut grad);
-        } else {
-            for m in 0..m_count {
-                for (j, g) in g_tau.iter().enumerate() {
-                    let t = fw.open_torque[m][j];
-                    for q in 0..n_p {
-                        grad[q] += g[m] * t.d[q];
-                    }
-                }
-            }
-        }
-        grad[..n_p].to_vec()
-    }
-
-    /// Adds −λ_mᵀ ∂r_m/∂p over the samples of a closed chain.
-    fn adjoint_terms(
-        &self,
-        fw: &Forward,
-        g_tau: &[Vec<f64>],
-        g_normal: &[f64],
-        grad: &mut [f64; MAX_PARAMS],
-    ) {
+        let mech = self.plan.mechanism;
+        let l = self.params.link.length_m;
         let chain = self.closed_chain();
         let n = chain.size();
-        let n_p = self.param_count();
-        for m in 0..fw.kin.len() {
-            let mut g = [0.0; MAX_N];
-            for (j, gt) in g_tau.iter().enumerate() {
-                g[chain.torque_index(j + 1)] = gt[m];
-            }
-            g[chain.normal_index()] = g_normal[m];
-            if g[..n].iter().all(|&v| v == 0.0) {
-                continue;
-            }
-            let lambda = fw.lu[m].solve_transpose(&g);
-            let mut r = [Dual::cst(0.0); MAX_N];
+        for m in 0..m_count {
+            let seed = &seeds[m];
             let kin = &fw.kin[m];
-            let sign = self.friction.sign(kin.joint_vel[kin.links][0]);
-            chain.residual(kin, sign, &fw.x[m][..n], &mut r[..n]);
-            for e in 0..n {
-                if lambda[e] != 0.0 {
+            let mut bar = KinBar::default();
+            let mut active = seed.any;
+            if mech.is_closed() {
+                let mut g = [0.0; MAX_N];
+                for j in 0..d {
+                    g[chain.torque_index(j + 1)] = g_tau[m][j];
+                }
+                g[chain.normal_index()] = seed.normal;
+                if g[..n].iter().any(|&v| v != 0.0) {
+                    active = true;
+                    let mut lambda = fw.lu[m].solve_transpose(&g);
+                    // dL/dp = −λᵀ ∂r/∂p: run the residual backwards with −λ.
+                    lambda.iter_mut().for_each(|v| *v = -*v);
+                    let sign_bar =
+                        chain.residual_adjoint(kin, fw.sign[m], &fw.x[m][..n], &lambda, &mut bar);
+                    if let Friction::Smoothed(eps) = self.friction {
+                        let t = fw.sign[m];
+                        bar.joint_vel[kin.links][0] += sign_bar * (1.0 - t * t) / eps;
+                    }
+                }
+            } else {
+                for (j, &g) in g_tau[m].iter().enumerate() {
+                    let t = fw.open_torque[m][j];
                     for q in 0..n_p {
-                        grad[q] -= lambda[e] * r[e].d[q];
+                        grad[q] += g * t.d[q];
                     }
                 }
             }
+            if !active {
+                continue;
+            }
+            bar.theta = seed.theta;
+            for (i, &h) in seed.height.iter().enumerate() {
+                bar.joint_pos[i][1] += h;
+            }
+            let driven = kinematics_adjoint(mech, l, kin, &mut bar);
+            self.add_driven_adjoint(m, &driven, &mut grad[..n_p]);
         }
+        grad[..n_p].to_vec()
     }
 }

@@ -169,6 +169,127 @@ fn outward<S: Real>(kin: &mut Kin<S>, length_m: f64) {
     }
 }
 
+/// Adjoints (∂L/∂·) of the quantities of a [`Kin`] for some scalar L: the
+/// input of [`kinematics_adjoint`]. Fields left zero do not enter L.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct KinBar {
+    /// ∂L/∂φ_i.
+    pub phi: [f64; MAX_LINKS],
+    /// ∂L/∂sin φ_i.
+    pub sin_phi: [f64; MAX_LINKS],
+    /// ∂L/∂cos φ_i.
+    pub cos_phi: [f64; MAX_LINKS],
+    /// ∂L/∂φ̇_i.
+    pub omega: [f64; MAX_LINKS],
+    /// ∂L/∂φ̈_i.
+    pub alpha: [f64; MAX_LINKS],
+    /// ∂L/∂θ_j.
+    pub theta: [f64; MAX_JOINTS],
+    /// ∂L/∂(joint positions).
+    pub joint_pos: [V2<f64>; MAX_LINKS + 1],
+    /// ∂L/∂(joint velocities).
+    pub joint_vel: [V2<f64>; MAX_LINKS + 1],
+    /// ∂L/∂(joint accelerations).
+    pub joint_acc: [V2<f64>; MAX_LINKS + 1],
+    /// ∂L/∂(centroid accelerations).
+    pub centroid_acc: [V2<f64>; MAX_LINKS],
+}
+
+/// Reverse mode of [`kinematics`]: from the adjoints `bar` of the outputs
+/// at the state `kin` (computed by [`kinematics`] in plain numbers), the
+/// adjoints of the driven joints' angles, rates and accelerations,
+/// `[∂L/∂θ, ∂L/∂θ̇, ∂L/∂θ̈]` (index j − 1). The same chain rule the dual
+/// numbers apply, run backwards: one pass for any L instead of one
+/// derivative component per parameter.
+pub fn kinematics_adjoint(
+    mechanism: Mechanism,
+    length_m: f64,
+    kin: &Kin<f64>,
+    bar: &mut KinBar,
+) -> [[f64; 3]; 3] {
+    let l = length_m;
+    let k = kin.links;
+    let d = mechanism.driven_joints();
+    // Outward recursion, backwards.
+    for i in (0..k).rev() {
+        let (s, c, w, a) = (kin.sin_phi[i], kin.cos_phi[i], kin.omega[i], kin.alpha[i]);
+        let w2 = w * w;
+        let cb = bar.centroid_acc[i];
+        let jb = bar.joint_acc[i + 1];
+        let axb = 0.5 * l * cb[0] + l * jb[0];
+        let ayb = 0.5 * l * cb[1] + l * jb[1];
+        bar.joint_acc[i][0] += cb[0] + jb[0];
+        bar.joint_acc[i][1] += cb[1] + jb[1];
+        bar.alpha[i] += -s * axb + c * ayb;
+        let mut sb = -a * axb - w2 * ayb;
+        let mut cbar = -w2 * axb + a * ayb;
+        let w2b = -c * axb - s * ayb;
+        let mut wb = 2.0 * w * w2b;
+        let vb = bar.joint_vel[i + 1];
+        bar.joint_vel[i][0] += vb[0];
+        bar.joint_vel[i][1] += vb[1];
+        wb += l * (-s * vb[0] + c * vb[1]);
+        sb -= l * w * vb[0];
+        cbar += l * w * vb[1];
+        let pb = bar.joint_pos[i + 1];
+        bar.joint_pos[i][0] += pb[0];
+        bar.joint_pos[i][1] += pb[1];
+        cbar += l * pb[0];
+        sb += l * pb[1];
+        bar.sin_phi[i] += sb;
+        bar.cos_phi[i] += cbar;
+        bar.omega[i] += wb;
+    }
+    // Passive joint angles.
+    for j in d..k {
+        bar.phi[j] += bar.theta[j];
+        bar.phi[j - 1] -= bar.theta[j];
+    }
+    if mechanism == Mechanism::M3 {
+        bar.phi[3] -= bar.theta[4];
+    }
+    // The passive link of a closed chain.
+    if mechanism.is_closed() {
+        let last = k - 1;
+        let (sk, ck) = (kin.sin_phi[last], kin.cos_phi[last]);
+        let (wl, al) = (kin.omega[last], kin.alpha[last]);
+        let alb = bar.alpha[last];
+        // α_k = (Σa + s_k ω_k²) / c_k
+        let sab = alb / ck;
+        let mut skb = alb * wl * wl / ck + bar.sin_phi[last] + bar.phi[last] / ck;
+        let wlb = bar.omega[last] + alb * 2.0 * sk * wl / ck;
+        let mut ckb = -alb * al / ck + bar.cos_phi[last];
+        // ω_k = −Σv / c_k
+        let svb = -wlb / ck;
+        ckb -= wlb * wl / ck;
+        // c_k = √(1 − s_k²), s_k = −Σ sin φ_i
+        skb -= ckb * sk / ck;
+        let sum_b = -skb;
+        for i in 0..last {
+            let (s, c, w, a) = (kin.sin_phi[i], kin.cos_phi[i], kin.omega[i], kin.alpha[i]);
+            bar.sin_phi[i] += sum_b + sab * w * w;
+            bar.cos_phi[i] += svb * w - sab * a;
+            bar.omega[i] += svb * c + sab * 2.0 * s * w;
+            bar.alpha[i] -= sab * c;
+        }
+    }
+    // Driven link angles: sin, cos, then the partial sums.
+    for i in 0..d {
+        bar.phi[i] += bar.sin_phi[i] * kin.cos_phi[i] - bar.cos_phi[i] * kin.sin_phi[i];
+    }
+    let mut out = [[0.0; 3]; 3];
+    let (mut p, mut w, mut a) = (0.0, 0.0, 0.0);
+    for j in (0..d).rev() {
+        p += bar.phi[j];
+        w += bar.omega[j];
+        a += bar.alpha[j];
+        out[0][j] = bar.theta[j] + p;
+        out[1][j] = w;
+        out[2][j] = a;
+    }
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -53,7 +53,7 @@ pub struct StepModel {
 /// Everything the gradient needs from a forward pass.
 #[derive(Debug, Clone)]
 pub(crate) struct Forward {
-    pub kin: Vec<Kin<Dual>>,
+    pub kin: Vec<Kin<f64>>,
     /// Closed chains: factorisation, solution and friction sign per sample.
     pub lu: Vec<Lu>,
     pub x: Vec<[f64; MAX_N]>,
@@ -238,8 +238,9 @@ impl StepModel {
         }
     }
 
-    /// Driven joint states at sample `m` with derivatives w.r.t. p.
-    fn driven_state(&self, m: usize, p: &[f64]) -> ([Dual; 3], [Dual; 3], [Dual; 3]) {
+    /// Driven joint states at sample `m` with derivatives w.r.t. p (the
+    /// open chain's torques are carried in dual numbers).
+    pub(crate) fn driven_state(&self, m: usize, p: &[f64]) -> ([Dual; 3], [Dual; 3], [Dual; 3]) {
         let b = &self.basis[m];
         let ts = self.params.step_time_s;
         let zero = Dual::cst(0.0);
@@ -266,7 +267,41 @@ impl StepModel {
         (th, thd, thdd)
     }
 
-    /// The forward pass at parameters `p`.
+    /// Driven joint states at sample `m` in plain numbers (the values of
+    /// [`StepModel::driven_state`]).
+    fn driven_values(
+        &self,
+        m: usize,
+        rows: &[[f64; CONTROL_COUNT]; 3],
+    ) -> ([f64; 3], [f64; 3], [f64; 3]) {
+        let b = &self.basis[m];
+        let ts = self.params.step_time_s;
+        let (mut th, mut thd, mut thdd) = ([0.0; 3], [0.0; 3], [0.0; 3]);
+        for j in 0..self.plan.mechanism.driven_joints() {
+            let (v, d1, d2) = b.eval(&rows[j]);
+            th[j] = v;
+            thd[j] = d1 / ts;
+            thdd[j] = d2 / (ts * ts);
+        }
+        (th, thd, thdd)
+    }
+
+    /// Adds to `grad` the derivative w.r.t. p of a scalar whose
+    /// derivatives w.r.t. the driven states at sample `m` are `bar`
+    /// ([∂/∂θ, ∂/∂θ̇, ∂/∂θ̈]): the trajectories are linear in p.
+    pub(crate) fn add_driven_adjoint(&self, m: usize, bar: &[[f64; 3]; 3], grad: &mut [f64]) {
+        let [n0, n1, n2] = self.basis[m].free_derivatives();
+        let ts = self.params.step_time_s;
+        for j in 0..self.plan.mechanism.driven_joints() {
+            for f in 0..FREE_COUNT {
+                grad[FREE_COUNT * j + f] +=
+                    bar[0][j] * n0[f] + bar[1][j] * (n1[f] / ts) + bar[2][j] * (n2[f] / (ts * ts));
+            }
+        }
+    }
+
+    /// The forward pass at parameters `p`, in plain numbers (the gradient
+    /// runs backwards through it, see [`super::gradient`]).
     pub(crate) fn forward(&self, p: &[f64]) -> Result<Forward, Undefined> {
         let mech = self.plan.mechanism;
         let m_count = self.params.samples;
@@ -289,8 +324,16 @@ impl StepModel {
             fw.x.reserve(m_count);
             fw.sign.reserve(m_count);
         }
+        let mut rows = [[0.0; CONTROL_COUNT]; 3];
+        for (j, row) in rows.iter_mut().enumerate().take(d) {
+            *row = bspline::controls(
+                self.plan.start_rad[j],
+                &p[FREE_COUNT * j..FREE_COUNT * (j + 1)],
+                self.plan.end_rad[j],
+            );
+        }
         for m in 0..m_count {
-            let (th, thd, thdd) = self.driven_state(m, p);
+            let (th, thd, thdd) = self.driven_values(m, &rows);
             let kin = kinematics(mech, l, &th[..d], &thd[..d], &thdd[..d]).map_err(|e| {
                 Undefined::Asin {
                     sample: m,
@@ -299,12 +342,11 @@ impl StepModel {
             })?;
             self.kinematic_constraints(m, &kin, &mut fw.constraints);
             if mech.is_closed() {
-                let kv = value_kin(&kin);
-                let sign = self.friction.sign(kv.joint_vel[kv.links][0]);
+                let sign = self.friction.sign(kin.joint_vel[kin.links][0]);
                 fw.lu.push(Lu::zeroed(chain.size()));
                 let lu = fw.lu.last_mut().expect("just pushed");
                 let x = chain
-                    .solve_into(&kv, sign, lu)
+                    .solve_into(&kin, sign, lu)
                     .ok_or(Undefined::Singular { sample: m })?;
                 for j in 0..d {
                     fw.torque_nm[j].push(x[chain.torque_index(j + 1)]);
@@ -315,17 +357,18 @@ impl StepModel {
                     sample: m,
                     joint: 0,
                     value: -normal / (self.params.link.mass_kg * GRAVITY_M_S2),
-                    grad: [0.0; MAX_PARAMS],
                 });
                 fw.x.push(x);
                 fw.sign.push(sign);
             } else {
-                let (t, f) = open_chain(
-                    &self.params.link,
-                    &kin.phi[..3],
-                    &kin.omega[..3],
-                    &kin.alpha[..3],
-                );
+                let (th, thd, thdd) = self.driven_state(m, p);
+                let (mut phi, mut omega, mut alpha) = (th, thd, thdd);
+                for j in 1..3 {
+                    phi[j] = phi[j - 1] + th[j];
+                    omega[j] = omega[j - 1] + thd[j];
+                    alpha[j] = alpha[j - 1] + thdd[j];
+                }
+                let (t, f) = open_chain(&self.params.link, &phi, &omega, &alpha);
                 for j in 0..3 {
                     fw.torque_nm[j].push(t[j].v);
                 }
@@ -343,18 +386,17 @@ impl StepModel {
         Ok(fw)
     }
 
-    fn kinematic_constraints(&self, m: usize, kin: &Kin<Dual>, out: &mut Vec<Sampled>) {
+    fn kinematic_constraints(&self, m: usize, kin: &Kin<f64>, out: &mut Vec<Sampled>) {
         let mech = self.plan.mechanism;
         let range = self.params.joint_range_rad;
         for j in 0..mech.joints() {
             let th = kin.theta[j];
-            let s = if th.v >= 0.0 { 1.0 } else { -1.0 };
+            let s = if th >= 0.0 { 1.0 } else { -1.0 };
             out.push(Sampled {
                 kind: ConstraintKind::JointRange,
                 sample: m,
                 joint: j,
-                value: s * th.v - range,
-                grad: th.scale(s).d,
+                value: s * th - range,
             });
         }
         // Joints 2..=k (the tip of a closed chain is on the ground by construction).
@@ -370,8 +412,7 @@ impl StepModel {
                 kind: ConstraintKind::GroundClearance,
                 sample: m,
                 joint: i,
-                value: -y.v * inv_l,
-                grad: y.scale(-inv_l).d,
+                value: -y * inv_l,
             });
         }
     }
@@ -442,10 +483,10 @@ impl StepModel {
         res.effort_n2m2s = Some(fw.effort);
         res.time_s = (0..fw.kin.len()).map(|m| m as f64 * dt).collect();
         res.theta_rad = (0..mech.joints())
-            .map(|j| fw.kin.iter().map(|k| k.theta[j].v).collect())
+            .map(|j| fw.kin.iter().map(|k| k.theta[j]).collect())
             .collect();
         res.theta_dot_rad_s = (0..mech.joints())
-            .map(|j| fw.kin.iter().map(|k| k.theta_dot[j].v).collect())
+            .map(|j| fw.kin.iter().map(|k| k.theta_dot[j]).collect())
             .collect();
         res.torque_nm = fw.torque_nm.clone();
         if mech.is_closed() {
@@ -500,11 +541,11 @@ impl StepModel {
                 let k = &fw.kin[sample];
                 let (joint, value, limit) = match kind {
                     ConstraintKind::JointRange => {
-                        let th = k.theta[joint].v;
+                        let th = k.theta[joint];
                         (Some(joint + 1), th, range.copysign(th))
                     }
                     ConstraintKind::GroundClearance => {
-                        (Some(joint + 1), k.joint_pos[joint][1].v, 0.0)
+                        (Some(joint + 1), k.joint_pos[joint][1], 0.0)
                     }
                     _ => (None, fw.x[sample][self.closed_chain().normal_index()], 0.0),
                 };
@@ -518,25 +559,5 @@ impl StepModel {
                 }
             })
             .collect()
-    }
-}
-
-/// The plain-number part of a dual state.
-pub(crate) fn value_kin(k: &Kin<Dual>) -> Kin<f64> {
-    let p = |a: &[[Dual; 2]; 5]| a.map(|q| [q[0].v, q[1].v]);
-    Kin {
-        links: k.links,
-        phi: k.phi.map(|x| x.v),
-        sin_phi: k.sin_phi.map(|x| x.v),
-        cos_phi: k.cos_phi.map(|x| x.v),
-        omega: k.omega.map(|x| x.v),
-        alpha: k.alpha.map(|x| x.v),
-        theta: k.theta.map(|x| x.v),
-        theta_dot: k.theta_dot.map(|x| x.v),
-        joint_pos: p(&k.joint_pos),
-        joint_vel: p(&k.joint_vel),
-        joint_acc: p(&k.joint_acc),
-        centroid_acc: k.centroid_acc.map(|q| [q[0].v, q[1].v]),
-        asin_arg: k.asin_arg,
     }
 }
