@@ -179,6 +179,167 @@ impl ClosedChain {
         sign_bar
     }
 
+    /// Solves one sample by the chain's structure instead of a dense
+    /// factorisation (same equations as [`ClosedChain::residual`]): every
+    /// joint force is affine in the normal force, F_i = U_i + F_R v with
+    /// v = (μ sign, −1), by the inward force balances from the contact;
+    /// the rotation equation of the passive last rigid link (τ = 0 on both
+    /// sides) fixes F_R; the driven torques follow inward,
+    /// τ_i = τ_(i+1) − M_i. `None` if that equation does not determine F_R
+    /// (the system is singular).
+    pub fn solve_structured(&self, kin: &Kin<f64>, sign: f64) -> Option<[f64; MAX_N]> {
+        let k = kin.links;
+        let d = self.mechanism.driven_joints();
+        let (m, half, inertia) = (
+            self.link.mass_kg,
+            0.5 * self.link.length_m,
+            self.link.izz_kg_m2,
+        );
+        let vx = self.mu * sign;
+        // U of the force each link exerts outward (G_i) and receives (F_i).
+        let mut ug = [[0.0; 2]; 5];
+        let mut uf = [[0.0; 2]; 5];
+        if self.mechanism == Mechanism::M3 {
+            let a = kin.joint_acc[k];
+            let mf = self.flat_mass_kg;
+            ug[k - 1] = [mf * a[0], mf * (a[1] + GRAVITY_M_S2)];
+        }
+        for i in (0..k).rev() {
+            if i + 1 < k {
+                ug[i] = uf[i + 1];
+            }
+            let a = kin.centroid_acc[i];
+            uf[i] = [ug[i][0] + m * a[0], ug[i][1] + m * (a[1] + GRAVITY_M_S2)];
+        }
+        let last = k - 1;
+        let (sk, ck) = (kin.sin_phi[last], kin.cos_phi[last]);
+        let mu_part = half * sk * (uf[last][0] + ug[last][0])
+            - half * ck * (uf[last][1] + ug[last][1])
+            - inertia * kin.alpha[last];
+        let mv_part = 2.0 * half * (sk * vx + ck);
+        if !(mv_part.abs() > 1e-14 * half) {
+            return None;
+        }
+        let normal = -mu_part / mv_part;
+        let mut x = [0.0; MAX_N];
+        for i in 0..k {
+            let fi = self.force_index(i + 1);
+            x[fi] = uf[i][0] + normal * vx;
+            x[fi + 1] = uf[i][1] - normal;
+        }
+        if self.mechanism == Mechanism::M3 {
+            let f5 = self.force_index(5);
+            x[f5] = ug[last][0] + normal * vx;
+            x[f5 + 1] = ug[last][1] - normal;
+        }
+        x[self.normal_index()] = normal;
+        let mut tau = 0.0;
+        for i in (0..d).rev() {
+            let (s, c) = (kin.sin_phi[i], kin.cos_phi[i]);
+            let sx = uf[i][0] + ug[i][0] + 2.0 * normal * vx;
+            let sy = uf[i][1] + ug[i][1] - 2.0 * normal;
+            tau -= half * s * sx - half * c * sy - inertia * kin.alpha[i];
+            x[self.torque_index(i + 1)] = tau;
+        }
+        Some(x)
+    }
+
+    /// Reverse mode of [`ClosedChain::solve_structured`] at its solution
+    /// `x`: from ∂L/∂τ_j (`tau_bar`, index j − 1) and ∂L/∂F_R (`normal_bar`),
+    /// adds the adjoints of the kinematic quantities into `bar` and returns
+    /// ∂L/∂sign.
+    pub fn solve_adjoint(
+        &self,
+        kin: &Kin<f64>,
+        sign: f64,
+        x: &[f64],
+        tau_bar: &[f64],
+        normal_bar: f64,
+        bar: &mut KinBar,
+    ) -> f64 {
+        let k = kin.links;
+        let d = self.mechanism.driven_joints();
+        let (m, half, inertia) = (
+            self.link.mass_kg,
+            0.5 * self.link.length_m,
+            self.link.izz_kg_m2,
+        );
+        let vx = self.mu * sign;
+        let normal = x[self.normal_index()];
+        // Recover U from the solution: F_i = U_i + F_R v.
+        let mut uf = [[0.0; 2]; 5];
+        let mut ug = [[0.0; 2]; 5];
+        for i in 0..self.force_pairs() {
+            let fi = self.force_index(i + 1);
+            uf[i] = [x[fi] - normal * vx, x[fi + 1] + normal];
+        }
+        for i in 0..k {
+            ug[i] = uf[i + 1];
+        }
+        let mut ufb = [[0.0; 2]; 5];
+        let mut ugb = [[0.0; 2]; 5];
+        let mut nb = normal_bar;
+        let mut vxb = 0.0;
+        // τ_i = Σ_(i'=i..d) −M_i'.
+        let mut mb = 0.0;
+        let mut mbs = [0.0; 3];
+        for i in 0..d {
+            mb -= tau_bar[i];
+            mbs[i] = mb;
+        }
+        for i in 0..d {
+            let mb = mbs[i];
+            let (s, c) = (kin.sin_phi[i], kin.cos_phi[i]);
+            let sx = uf[i][0] + ug[i][0] + 2.0 * normal * vx;
+            let sy = uf[i][1] + ug[i][1] - 2.0 * normal;
+            bar.sin_phi[i] += mb * half * sx;
+            bar.cos_phi[i] -= mb * half * sy;
+            bar.alpha[i] -= mb * inertia;
+            let (sxb, syb) = (mb * half * s, -mb * half * c);
+            ufb[i][0] += sxb;
+            ufb[i][1] += syb;
+            ugb[i][0] += sxb;
+            ugb[i][1] += syb;
+            nb += 2.0 * vx * sxb - 2.0 * syb;
+            vxb += 2.0 * normal * sxb;
+        }
+        // F_R = −Mu / Mv.
+        let last = k - 1;
+        let (sk, ck) = (kin.sin_phi[last], kin.cos_phi[last]);
+        let mv_part = 2.0 * half * (sk * vx + ck);
+        let mub = -nb / mv_part;
+        let mvb = -nb * normal / mv_part;
+        bar.sin_phi[last] += mvb * 2.0 * half * vx;
+        bar.cos_phi[last] += mvb * 2.0 * half;
+        vxb += mvb * 2.0 * half * sk;
+        bar.sin_phi[last] += mub * half * (uf[last][0] + ug[last][0]);
+        bar.cos_phi[last] -= mub * half * (uf[last][1] + ug[last][1]);
+        bar.alpha[last] -= mub * inertia;
+        let (sxb, syb) = (mub * half * sk, -mub * half * ck);
+        ufb[last][0] += sxb;
+        ufb[last][1] += syb;
+        ugb[last][0] += sxb;
+        ugb[last][1] += syb;
+        // The inward force balances, backwards (outward).
+        for i in 0..k {
+            let a = &mut bar.centroid_acc[i];
+            a[0] += m * ufb[i][0];
+            a[1] += m * ufb[i][1];
+            ugb[i][0] += ufb[i][0];
+            ugb[i][1] += ufb[i][1];
+            if i + 1 < k {
+                ufb[i + 1][0] += ugb[i][0];
+                ufb[i + 1][1] += ugb[i][1];
+            }
+        }
+        if self.mechanism == Mechanism::M3 {
+            let mf = self.flat_mass_kg;
+            bar.joint_acc[k][0] += mf * ugb[last][0];
+            bar.joint_acc[k][1] += mf * ugb[last][1];
+        }
+        self.mu * vxb
+    }
+
     /// A and b, read off the residual: b = −r(0), column j of A = r(e_j) + b
     /// (the slow, obviously right way; [`ClosedChain::assemble_into`] is
     /// checked against it).
@@ -282,6 +443,39 @@ impl ClosedChain {
 mod tests {
     use super::*;
     use crate::gait::kinematics::kinematics;
+
+    #[test]
+    fn structured_solve_matches_the_dense_factorisation() {
+        let link = LinkParams::thin_rod(0.015, 0.14);
+        for mechanism in [Mechanism::M1, Mechanism::M2, Mechanism::M3] {
+            for sign in [-1.0, 0.0, 0.3, 1.0] {
+                let chain = ClosedChain {
+                    mechanism,
+                    link,
+                    flat_mass_kg: 0.03,
+                    mu: 0.4,
+                };
+                let kin = kinematics::<f64>(
+                    mechanism,
+                    0.14,
+                    &[0.3, -0.2, -0.4],
+                    &[0.5, -1.0, 0.7],
+                    &[2.0, -3.0, 1.0],
+                )
+                .unwrap();
+                let (_, dense) = chain.solve(&kin, sign).unwrap();
+                let fast = chain.solve_structured(&kin, sign).unwrap();
+                for i in 0..chain.size() {
+                    assert!(
+                        (dense[i] - fast[i]).abs() < 1e-12 * (1.0 + dense[i].abs()),
+                        "{mechanism:?} x[{i}]: {} vs {}",
+                        dense[i],
+                        fast[i]
+                    );
+                }
+            }
+        }
+    }
 
     #[test]
     fn direct_assembly_matches_probing_the_residual() {

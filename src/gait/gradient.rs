@@ -26,7 +26,6 @@ use super::constraints::ConstraintKind;
 use super::dual::MAX_PARAMS;
 use super::effort;
 use super::kinematics::{kinematics_adjoint, KinBar, MAX_JOINTS, MAX_LINKS};
-use super::lu::MAX_N;
 use super::step_model::{Forward, Friction, StepModel};
 use super::GRAVITY_M_S2;
 
@@ -87,18 +86,16 @@ impl StepModel {
             let mut bar = KinBar::default();
             let mut active = seed.any;
             if mech.is_closed() {
-                let mut g = [0.0; MAX_N];
-                for j in 0..d {
-                    g[chain.torque_index(j + 1)] = g_tau[m][j];
-                }
-                g[chain.normal_index()] = seed.normal;
-                if g[..n].iter().any(|&v| v != 0.0) {
+                if seed.normal != 0.0 || g_tau[m][..d].iter().any(|&v| v != 0.0) {
                     active = true;
-                    let mut lambda = fw.lu[m].solve_transpose(&g);
-                    // dL/dp = −λᵀ ∂r/∂p: run the residual backwards with −λ.
-                    lambda.iter_mut().for_each(|v| *v = -*v);
-                    let sign_bar =
-                        chain.residual_adjoint(kin, fw.sign[m], &fw.x[m][..n], &lambda, &mut bar);
+                    let sign_bar = chain.solve_adjoint(
+                        kin,
+                        fw.sign[m],
+                        &fw.x[m][..n],
+                        &g_tau[m][..d],
+                        seed.normal,
+                        &mut bar,
+                    );
                     if let Friction::Smoothed(eps) = self.friction {
                         let t = fw.sign[m];
                         bar.joint_vel[kin.links][0] += sign_bar * (1.0 - t * t) / eps;

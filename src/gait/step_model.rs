@@ -11,7 +11,7 @@ use super::constraints::{self, ConstraintKind, Sampled, Violation};
 use super::dual::{Dual, Real, MAX_PARAMS};
 use super::effort;
 use super::kinematics::{kinematics, Kin};
-use super::lu::{Lu, MAX_N};
+use super::lu::MAX_N;
 use super::newton_euler::open_chain;
 use super::steps::{Mechanism, StepPlan};
 use super::{GaitParams, GRAVITY_M_S2};
@@ -54,8 +54,7 @@ pub struct StepModel {
 #[derive(Debug, Clone)]
 pub(crate) struct Forward {
     pub kin: Vec<Kin<f64>>,
-    /// Closed chains: factorisation, solution and friction sign per sample.
-    pub lu: Vec<Lu>,
+    /// Closed chains: solution and friction sign per sample.
     pub x: Vec<[f64; MAX_N]>,
     pub sign: Vec<f64>,
     /// Open chain: torques with their derivatives, per sample.
@@ -310,7 +309,6 @@ impl StepModel {
         let chain = self.closed_chain();
         let mut fw = Forward {
             kin: Vec::with_capacity(m_count),
-            lu: Vec::new(),
             x: Vec::new(),
             sign: Vec::new(),
             open_torque: Vec::new(),
@@ -320,7 +318,6 @@ impl StepModel {
             constraints: Vec::with_capacity(m_count * (mech.joints() + mech.rigid_links() + 1)),
         };
         if mech.is_closed() {
-            fw.lu.reserve(m_count);
             fw.x.reserve(m_count);
             fw.sign.reserve(m_count);
         }
@@ -343,10 +340,8 @@ impl StepModel {
             self.kinematic_constraints(m, &kin, &mut fw.constraints);
             if mech.is_closed() {
                 let sign = self.friction.sign(kin.joint_vel[kin.links][0]);
-                fw.lu.push(Lu::zeroed(chain.size()));
-                let lu = fw.lu.last_mut().expect("just pushed");
                 let x = chain
-                    .solve_into(&kin, sign, lu)
+                    .solve_structured(&kin, sign)
                     .ok_or(Undefined::Singular { sample: m })?;
                 for j in 0..d {
                     fw.torque_nm[j].push(x[chain.torque_index(j + 1)]);
