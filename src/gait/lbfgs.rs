@@ -24,6 +24,18 @@ use std::collections::VecDeque;
 pub trait Objective {
     /// f(x) and ∇f(x), or `None` where f is undefined.
     fn value_gradient(&mut self, x: &[f64]) -> Option<(f64, Vec<f64>)>;
+    /// f(x) alone (the line search's trial points); an objective that can
+    /// give the value without the gradient overrides it together with
+    /// [`Objective::gradient`].
+    fn value(&mut self, x: &[f64]) -> Option<f64> {
+        self.value_gradient(x).map(|(f, _)| f)
+    }
+    /// ∇f(x) at a point where [`Objective::value`] was just defined.
+    fn gradient(&mut self, x: &[f64]) -> Vec<f64> {
+        self.value_gradient(x)
+            .map(|(_, g)| g)
+            .expect("gradient asked where the value is defined")
+    }
 }
 
 /// Solver settings. Defaults: memory 8, 200 iterations, pg_tol 1e-7,
@@ -140,9 +152,11 @@ impl ProjectedLbfgs {
                     break;
                 }
                 evaluations += 1;
-                if let Some((ft, gt)) = obj.value_gradient(&xt) {
+                // The gradient only at the accepted point.
+                if let Some(ft) = obj.value(&xt) {
                     if ft <= f + self.c1 * dot(&g, &step) {
                         last_t = t;
+                        let gt = obj.gradient(&xt);
                         accepted = Some((xt, ft, gt, step));
                         break;
                     }

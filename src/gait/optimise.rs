@@ -33,7 +33,7 @@
 //! per subproblem was tried and gave worse true efforts.)
 
 use super::lbfgs::{Objective, ProjectedLbfgs};
-use super::step_model::{Friction, StepModel, StepResult};
+use super::step_model::{Forward, Friction, StepModel, StepResult};
 use serde::Serialize;
 
 /// How the optimiser started.
@@ -117,10 +117,14 @@ struct Lagrangian<'a> {
     effort_scale: f64,
     phase_one: bool,
     evaluations: usize,
+    /// The last point [`Objective::value`] evaluated, kept for its gradient.
+    last: Option<(Vec<f64>, Forward, Vec<f64>, f64)>,
 }
 
-impl Objective for Lagrangian<'_> {
-    fn value_gradient(&mut self, p: &[f64]) -> Option<(f64, Vec<f64>)> {
+impl Lagrangian<'_> {
+    /// The value at `p`, with the forward pass and the weights the
+    /// gradient needs.
+    fn evaluate(&mut self, p: &[f64]) -> Option<(f64, Forward, Vec<f64>, f64)> {
         self.evaluations += 1;
         let fw = self.model.forward(p).ok()?;
         let n = fw.constraints.len();
@@ -153,7 +157,31 @@ impl Objective for Lagrangian<'_> {
             1.0 / self.effort_scale
         };
         value += effort_weight * fw.effort;
+        Some((value, fw, weights, effort_weight))
+    }
+}
+
+impl Objective for Lagrangian<'_> {
+    fn value_gradient(&mut self, p: &[f64]) -> Option<(f64, Vec<f64>)> {
+        let (value, fw, weights, effort_weight) = self.evaluate(p)?;
         Some((value, self.model.gradient(&fw, effort_weight, &weights)))
+    }
+    fn value(&mut self, p: &[f64]) -> Option<f64> {
+        let (value, fw, weights, effort_weight) = self.evaluate(p)?;
+        let v = value;
+        self.last = Some((p.to_vec(), fw, weights, effort_weight));
+        Some(v)
+    }
+    fn gradient(&mut self, p: &[f64]) -> Vec<f64> {
+        match self.last.take() {
+            Some((x, fw, weights, effort_weight)) if x == p => {
+                self.model.gradient(&fw, effort_weight, &weights)
+            }
+            _ => self
+                .value_gradient(p)
+                .map(|(_, g)| g)
+                .expect("gradient asked where the value is defined"),
+        }
     }
 }
 
@@ -310,6 +338,7 @@ fn augmented_lagrangian(
         effort_scale,
         phase_one: false,
         evaluations: 0,
+        last: None,
     };
     let mut previous = f64::INFINITY;
     for _ in 0..opts.max_outer {
@@ -390,6 +419,7 @@ fn search_feasible_start(
         effort_scale: 1.0,
         phase_one: true,
         evaluations: 0,
+        last: None,
     };
     let inner = ProjectedLbfgs {
         pg_tol: 1e-14,
