@@ -371,7 +371,8 @@ fn summary(g: &GaitResult) -> String {
         );
         if let Some(opt) = &s.optimisation {
             let e = |v: Option<f64>| v.map_or("undefined".to_string(), |v| format!("{v:.5e}"));
-            o += &format!(
+            o +=
+                &format!(
                 "    optimiser: start {:?}, {} iterations, effort {} -> {} N²m²s, constraints {}\n",
                 opt.start,
                 opt.iterations,

@@ -187,6 +187,7 @@ impl ClosedChain {
     /// sides) fixes F_R; the driven torques follow inward,
     /// τ_i = τ_(i+1) − M_i. `None` if that equation does not determine F_R
     /// (the system is singular).
+    #[inline]
     pub fn solve_structured(&self, kin: &Kin<f64>, sign: f64) -> Option<[f64; MAX_N]> {
         let k = kin.links;
         let d = self.mechanism.driven_joints();

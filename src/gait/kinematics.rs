@@ -66,6 +66,7 @@ pub struct AsinDomain {
 
 /// Outward kinematics of `mechanism` for link length `length_m`, from the
 /// driven joints' angles, rates and accelerations (rad, rad/s, rad/s²).
+#[inline]
 pub fn kinematics<S: Real>(
     mechanism: Mechanism,
     length_m: f64,
@@ -150,6 +151,7 @@ pub fn kinematics<S: Real>(
 
 /// Outward recursion of joint and centroid motion from the base (at rest at
 /// the origin).
+#[inline]
 fn outward<S: Real>(kin: &mut Kin<S>, length_m: f64) {
     let l = length_m;
     for i in 0..kin.links {
