@@ -331,17 +331,21 @@ impl StepModel {
         }
         for m in 0..m_count {
             let (th, thd, thdd) = self.driven_values(m, &rows);
-            let kin = kinematics(mech, l, &th[..d], &thd[..d], &thdd[..d]).map_err(|e| {
-                Undefined::Asin {
-                    sample: m,
-                    argument: e.argument,
-                }
-            })?;
-            self.kinematic_constraints(m, &kin, &mut fw.constraints);
+            // Straight into its place (the state is large; no stack copy).
+            fw.kin.push(
+                kinematics(mech, l, &th[..d], &thd[..d], &thdd[..d]).map_err(|e| {
+                    Undefined::Asin {
+                        sample: m,
+                        argument: e.argument,
+                    }
+                })?,
+            );
+            let kin = fw.kin.last().expect("just pushed");
+            self.kinematic_constraints(m, kin, &mut fw.constraints);
             if mech.is_closed() {
                 let sign = self.friction.sign(kin.joint_vel[kin.links][0]);
                 let x = chain
-                    .solve_structured(&kin, sign)
+                    .solve_structured(kin, sign)
                     .ok_or(Undefined::Singular { sample: m })?;
                 for j in 0..d {
                     fw.torque_nm[j].push(x[chain.torque_index(j + 1)]);
@@ -370,7 +374,6 @@ impl StepModel {
                 fw.open_torque.push([t[0], t[1], t[2]]);
                 fw.open_base_force.push([f[0].v, f[1].v]);
             }
-            fw.kin.push(kin);
         }
         let dt = self.dt_s();
         fw.effort = fw
