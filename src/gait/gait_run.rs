@@ -100,18 +100,40 @@ pub fn optimise_gait(
     opts: &OptimiseOptions,
 ) -> Result<GaitResult, GaitError> {
     params.validate()?;
-    let mut out = Vec::new();
-    for plan in plans(params, steps)? {
-        let first = plan.step == 1;
-        let variants: Vec<Mechanism> = match (first, step1) {
+    let plans = plans(params, steps)?;
+    let variants: Vec<Vec<Mechanism>> = plans
+        .iter()
+        .map(|plan| match (plan.step == 1, step1) {
             (true, Step1Choice::Open) => vec![Mechanism::M1Open],
             (true, Step1Choice::Best) => vec![Mechanism::M1, Mechanism::M1Open],
             _ => vec![plan.mechanism],
-        };
-        let mut runs: Vec<Optimised> = variants
-            .iter()
-            .map(|&m| optimise_step(&StepModel::new(plan.with_mechanism(m), *params), opts))
-            .collect();
+        })
+        .collect();
+    // Every (step, variant) is an independent problem: optimise them on
+    // the available cores. Each result depends only on its own problem, so
+    // the outcome is the same as one after the other.
+    let jobs: Vec<(usize, usize)> = variants
+        .iter()
+        .enumerate()
+        .flat_map(|(i, v)| (0..v.len()).map(move |k| (i, k)))
+        .collect();
+    // Longest first (most free control points, largest system), so that
+    // the last problem to start is a short one.
+    let cost = |&(i, k): &(usize, usize)| {
+        let m = variants[i][k];
+        (m.driven_joints(), m.unknowns())
+    };
+    let results = run_parallel(&jobs, cost, |&(i, k)| {
+        optimise_step(
+            &StepModel::new(plans[i].with_mechanism(variants[i][k]), *params),
+            opts,
+        )
+    });
+    // Jobs are in (step, variant) order.
+    let mut results = results.into_iter();
+    let mut out = Vec::new();
+    for variants in &variants {
+        let mut runs: Vec<Optimised> = results.by_ref().take(variants.len()).collect();
         let alternatives = if variants.len() > 1 {
             variants
                 .iter()
@@ -132,6 +154,45 @@ pub fn optimise_gait(
         });
     }
     Ok(totals(*params, out))
+}
+
+/// `work` applied to every job on up to the available cores (jobs taken
+/// longest first by `cost`); the results in job order.
+fn run_parallel<J: Sync, R: Send, K: Ord>(
+    jobs: &[J],
+    cost: impl Fn(&J) -> K,
+    work: impl Fn(&J) -> R + Sync,
+) -> Vec<R> {
+    let mut order: Vec<usize> = (0..jobs.len()).collect();
+    order.sort_by_key(|&j| std::cmp::Reverse(cost(&jobs[j])));
+    let workers = std::thread::available_parallelism()
+        .map_or(1, |n| n.get())
+        .min(jobs.len());
+    if workers <= 1 {
+        return jobs.iter().map(&work).collect();
+    }
+    let next = std::sync::atomic::AtomicUsize::new(0);
+    let mut done: Vec<(usize, R)> = std::thread::scope(|scope| {
+        let handles: Vec<_> = (0..workers)
+            .map(|_| {
+                scope.spawn(|| {
+                    let mut mine = Vec::new();
+                    loop {
+                        let n = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                        let Some(&j) = order.get(n) else { break };
+                        mine.push((j, work(&jobs[j])));
+                    }
+                    mine
+                })
+            })
+            .collect();
+        handles
+            .into_iter()
+            .flat_map(|h| h.join().expect("an optimiser thread panicked"))
+            .collect()
+    });
+    done.sort_by_key(|(j, _)| *j);
+    done.into_iter().map(|(_, r)| r).collect()
 }
 
 /// Feasible results first, then lower effort.
