@@ -1,8 +1,10 @@
 //! A small dense LU factorisation with partial pivoting (Golub & Van Loan,
-//! *Matrix Computations*, Alg. 3.4.1) on the stack, for the per-sample
-//! linear systems of the closed chains (at most 14×14). It solves with A for
-//! the forces and with Aᵀ for the adjoint of the gradient, from one
-//! factorisation.
+//! *Matrix Computations*, Alg. 3.4.1) on the stack, for the closed chains'
+//! per-sample linear systems (at most 14×14), with solves by A and by Aᵀ.
+//! The step model solves those systems by their structure
+//! ([`super::closed_chain::ClosedChain::solve_structured`], far cheaper);
+//! this general solver ([`super::closed_chain::ClosedChain::solve`]) is the
+//! reference it is checked against.
 
 /// Largest system size (M3: 14 unknowns).
 pub const MAX_N: usize = 14;
