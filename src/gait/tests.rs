@@ -432,14 +432,7 @@ fn effort_gradient_matches_central_differences_for_every_step_and_n() {
         for model in all_models(params) {
             for p in random_points(&model, &mut rng, 3, h) {
                 let (_, g) = model.effort_and_gradient(&p).unwrap();
-                let fd: Vec<f64> = (0..p.len())
-                    .map(|q| {
-                        let (mut a, mut b) = (p.clone(), p.clone());
-                        a[q] += h;
-                        b[q] -= h;
-                        (model.effort(&a).unwrap() - model.effort(&b).unwrap()) / (2.0 * h)
-                    })
-                    .collect();
+                let fd = effort_central_differences(&model, &p, h);
                 let e = relative_error(&g, &fd);
                 assert!(
                     e < 1e-6,
@@ -735,14 +728,7 @@ fn smoothed_friction_gradient_matches_central_differences() {
         let model = model.with_friction(Friction::Smoothed(1e-2));
         for p in random_points(&model, &mut rng, 2, h) {
             let (_, g) = model.effort_and_gradient(&p).unwrap();
-            let fd: Vec<f64> = (0..p.len())
-                .map(|q| {
-                    let (mut a, mut b) = (p.clone(), p.clone());
-                    a[q] += h;
-                    b[q] -= h;
-                    (model.effort(&a).unwrap() - model.effort(&b).unwrap()) / (2.0 * h)
-                })
-                .collect();
+            let fd = effort_central_differences(&model, &p, h);
             let e = relative_error(&g, &fd);
             assert!(
                 e < 1e-6,
@@ -752,4 +738,16 @@ fn smoothed_friction_gradient_matches_central_differences() {
             );
         }
     }
+}
+
+/// Central differences of a step's effort in every free control, step `h`.
+fn effort_central_differences(model: &StepModel, p: &[f64], h: f64) -> Vec<f64> {
+    (0..p.len())
+        .map(|q| {
+            let (mut a, mut b) = (p.to_vec(), p.to_vec());
+            a[q] += h;
+            b[q] -= h;
+            (model.effort(&a).unwrap() - model.effort(&b).unwrap()) / (2.0 * h)
+        })
+        .collect()
 }
