@@ -19,7 +19,9 @@
 //! | gait | [`gait`] | link mass, length, inertia, joint range | torques, effort, speed |
 //! | firmware | [`firmware`] | optimised gait, linkage maps, servo, board | servo command table per module, C header |
 //! | toolpaths | [`toolpath`] | mold pieces, cutter catalog | RS-274 programs, times, simulated gouge and leftover |
-//! | exports | [`export`] | everything above | STL, JSON, URDF, written atomically |
+//! | cost | [`cost`] | design, parts, catalog rates and board parts, molds and machining times when given | [`cost::CostReport`]: BOM, cost per module and robot by quantity, DFA index |
+//! | report | [`report`] | design, parts, mass, checks, cost, gait when run | the PDF design report |
+//! | exports | [`export`] | everything above | STL, JSON, URDF, CSV, PDF, written atomically |
 //!
 //! [`pipeline`] runs the stages in order for `modgen build`; [`cli`] holds the
 //! argument definitions and the mapping of errors to exit codes.
@@ -33,6 +35,7 @@
 pub mod catalog;
 pub mod checks;
 pub mod cli;
+pub mod cost;
 pub mod design;
 pub mod export;
 pub mod firmware;
@@ -42,4 +45,5 @@ pub mod mass;
 pub mod molds;
 pub mod parts;
 pub mod pipeline;
+pub mod report;
 pub mod toolpath;

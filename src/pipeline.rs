@@ -20,6 +20,8 @@ pub struct BuildOutput {
     pub mass: MassReport,
     /// The design checks, once run ([`BuildOutput::checked`]).
     pub checks: Option<CheckReport>,
+    /// BOM and cost, once run ([`BuildOutput::costed`]).
+    pub cost: Option<crate::cost::CostReport>,
     /// The mold tooling, once built ([`BuildOutput::with_molds`]).
     pub molds: Option<crate::molds::MoldSet>,
 }
@@ -63,6 +65,10 @@ pub struct BuildSummary {
     pub checks_failed: Vec<String>,
     /// Warnings about the chosen components (e.g. a 1S pack with a 4.8 V servo).
     pub warnings: Vec<String>,
+    /// Cost per module at the chosen quantity, USD, once costed.
+    pub cost_per_module_usd: Option<f64>,
+    /// The quantity (modules) that cost is for.
+    pub cost_quantity: Option<u32>,
 }
 
 impl BuildOutput {
@@ -94,6 +100,27 @@ impl BuildOutput {
     /// Runs the design checks on this build.
     pub fn checked(mut self, opts: &CheckOptions) -> Result<Self, CheckError> {
         self.checks = Some(run_all(&self.design, &self.parts, opts)?);
+        Ok(self)
+    }
+
+    /// Runs the cost stage (BOM, cost by quantity, DFA index) on this build.
+    pub fn costed(
+        mut self,
+        board_parts: &std::collections::BTreeMap<String, crate::catalog::Electronic>,
+        rates: &crate::cost::CostRates,
+        quantity: Option<u32>,
+    ) -> Result<Self, crate::cost::CostError> {
+        // The molds stage's figures when it has run, else the cost stage's
+        // documented fallback.
+        let molds = self.molds.as_ref().and_then(crate::cost::molds_from_set);
+        self.cost = Some(crate::cost::cost_report(&crate::cost::CostInputs {
+            design: &self.design,
+            parts: &self.parts,
+            board_parts,
+            rates,
+            molds: molds.as_deref(),
+            quantity,
+        })?);
         Ok(self)
     }
 
@@ -171,6 +198,8 @@ impl BuildOutput {
                 .as_ref()
                 .map_or(Vec::new(), |c| c.failed().map(|r| r.name.clone()).collect()),
             warnings: crate::catalog::pairing_warnings(&self.design.servo, &self.design.battery),
+            cost_per_module_usd: self.cost.as_ref().map(|c| c.chosen().per_module_usd),
+            cost_quantity: self.cost.as_ref().map(|c| c.chosen_quantity),
         }
     }
 }
@@ -191,6 +220,7 @@ pub fn build(design: &ResolvedDesign) -> Result<BuildOutput, GeometryError> {
         parts,
         mass,
         checks: None,
+        cost: None,
         molds: None,
     })
 }

@@ -15,6 +15,7 @@ const BUILTIN: &[(&str, &str)] = &[
     ("hardware.toml", include_str!("data/hardware.toml")),
     ("materials.toml", include_str!("data/materials.toml")),
     ("cutters.toml", include_str!("data/cutters.toml")),
+    ("rates.toml", include_str!("data/rates.toml")),
 ];
 
 /// The allowed values of [`Material::kind`]: `casting` (part material),
@@ -40,6 +41,10 @@ struct CatalogFile {
     cutter: Vec<Cutter>,
     #[serde(default)]
     machining: Vec<Machining>,
+    #[serde(default)]
+    electronic: Vec<Electronic>,
+    #[serde(default)]
+    rate: Vec<Rate>,
 }
 
 /// Parses one catalog file's text and merges it over `into`.
@@ -65,6 +70,8 @@ pub fn parse_catalog(text: &str, path: &str, into: &mut Catalog) -> Result<(), C
     merge(file.material, &mut into.materials)?;
     merge(file.cutter, &mut into.cutters)?;
     merge(file.machining, &mut into.machining)?;
+    merge(file.electronic, &mut into.electronics)?;
+    merge(file.rate, &mut into.rates)?;
     Ok(())
 }
 
@@ -365,6 +372,42 @@ impl Entry for Machining {
     }
 }
 
+impl Entry for Electronic {
+    entry_basics!("electronic");
+    fn purchased(&self) -> Option<([f64; 3], f64, &[PriceBreak])> {
+        None
+    }
+    fn validate_own(&self) -> Result<(), CatalogError> {
+        // An empty list is allowed and means "price unknown".
+        if self.price_usd.is_empty() {
+            Ok(())
+        } else {
+            validate_price_breaks("electronic", &self.name, &self.price_usd)
+        }
+    }
+}
+
+impl Entry for Rate {
+    entry_basics!("rate");
+    fn purchased(&self) -> Option<([f64; 3], f64, &[PriceBreak])> {
+        None
+    }
+    fn validate_own(&self) -> Result<(), CatalogError> {
+        if self.value.is_finite() && self.value >= 0.0 {
+            Ok(())
+        } else {
+            let shown = self.value.to_string();
+            Err(bad(
+                "rate",
+                &self.name,
+                "value",
+                &shown,
+                "a non-negative number",
+            ))
+        }
+    }
+}
+
 fn bad(kind: &'static str, name: &str, field: &str, value: &str, allowed: &str) -> CatalogError {
     CatalogError::BadValue {
         kind,
@@ -429,6 +472,15 @@ fn validate_purchased(
             "at least one {qty, usd} break",
         ));
     }
+    validate_price_breaks(kind, name, price)
+}
+
+/// Breaks in ascending quantity whose price does not rise.
+fn validate_price_breaks(
+    kind: &'static str,
+    name: &str,
+    price: &[PriceBreak],
+) -> Result<(), CatalogError> {
     if price
         .windows(2)
         .any(|w| w[1].qty <= w[0].qty || w[1].usd > w[0].usd)

@@ -81,6 +81,12 @@ pub struct Servo {
     pub stall_current_a: f64,
     /// Gear train material.
     pub gears: String,
+    /// Manufacturer, where known (bill of materials).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub manufacturer: Option<String>,
+    /// Manufacturer's part number, where known (bill of materials).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mpn: Option<String>,
     /// Unit price by quantity.
     pub price_usd: Vec<PriceBreak>,
     /// Command pulse convention; `None` where no source gave it (the
@@ -141,6 +147,12 @@ pub struct Battery {
     pub body_mm: [f64; 3],
     /// Mass, g.
     pub mass_g: f64,
+    /// Manufacturer, where known (bill of materials).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub manufacturer: Option<String>,
+    /// Manufacturer's part number, where known (bill of materials).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mpn: Option<String>,
     /// Unit price by quantity.
     pub price_usd: Vec<PriceBreak>,
     /// Trust of the numbers.
@@ -166,6 +178,12 @@ pub struct Board {
     pub output_v: f64,
     /// Parts on the board with their counts (bill of materials).
     pub parts: BTreeMap<String, u32>,
+    /// Manufacturer, where known (bill of materials).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub manufacturer: Option<String>,
+    /// Manufacturer's part number, where known (bill of materials).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mpn: Option<String>,
     /// Unit price of the populated board by quantity.
     pub price_usd: Vec<PriceBreak>,
     /// The microcontroller's program memory, instruction words.
@@ -196,6 +214,12 @@ pub struct Switch {
     pub lever_diameter_mm: f64,
     /// Mass, g.
     pub mass_g: f64,
+    /// Manufacturer, where known (bill of materials).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub manufacturer: Option<String>,
+    /// Manufacturer's part number, where known (bill of materials).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mpn: Option<String>,
     /// Unit price by quantity.
     pub price_usd: Vec<PriceBreak>,
     /// Trust of the numbers.
@@ -219,6 +243,12 @@ pub struct Hardware {
     pub length_mm: f64,
     /// Mass, g.
     pub mass_g: f64,
+    /// Manufacturer, where known (bill of materials).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub manufacturer: Option<String>,
+    /// Manufacturer's part number, where known (bill of materials).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mpn: Option<String>,
     /// Unit price by quantity.
     pub price_usd: Vec<PriceBreak>,
     /// Trust of the numbers.
@@ -254,6 +284,50 @@ pub struct Material {
     pub provenance: Provenance,
 }
 
+/// One electronic part of a control board (the board's `parts` map names
+/// these entries), for the bill of materials.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Electronic {
+    /// Catalog key (the key in a board's `parts` map).
+    pub name: String,
+    /// Description.
+    pub model: String,
+    /// Manufacturer, where known.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub manufacturer: Option<String>,
+    /// Manufacturer's part number, where known.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mpn: Option<String>,
+    /// Solder joints (pins or leads) per piece, for the board's assembly time.
+    pub pins: u32,
+    /// Unit price by quantity; empty when no price is known ("price unknown"
+    /// in every cost output, never a silent zero).
+    #[serde(default)]
+    pub price_usd: Vec<PriceBreak>,
+    /// Trust of the numbers.
+    #[serde(flatten)]
+    pub provenance: Provenance,
+}
+
+/// A manufacturing-cost rate (labour, machine, process time), read by the
+/// cost stage by name. Every rate carries its source or is an estimate.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Rate {
+    /// Rate key, e.g. `labour_usd_per_h` (the unit is in the name).
+    pub name: String,
+    /// The value, in `unit`; non-negative.
+    pub value: f64,
+    /// Unit of `value`, e.g. `USD/h`.
+    pub unit: String,
+    /// What the rate prices and how it is used.
+    pub description: String,
+    /// Trust of the number.
+    #[serde(flatten)]
+    pub provenance: Provenance,
+}
+
 /// The whole catalog, keyed by kind then by name (sorted, so listings and
 /// outputs are deterministic).
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
@@ -277,6 +351,12 @@ pub struct Catalog {
     /// Materials by name.
     #[serde(default)]
     pub materials: BTreeMap<String, Material>,
+    /// Board electronic parts by name.
+    #[serde(default)]
+    pub electronics: BTreeMap<String, Electronic>,
+    /// Manufacturing-cost rates by name.
+    #[serde(default)]
+    pub rates: BTreeMap<String, Rate>,
     /// Mold cutters by name.
     #[serde(default)]
     pub cutters: BTreeMap<String, Cutter>,

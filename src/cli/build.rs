@@ -23,14 +23,22 @@ pub struct BuildArgs {
     /// Print one JSON document instead of the text summary.
     #[arg(long)]
     pub json: bool,
+    /// Production quantity in modules the BOM and the cost headline use
+    /// (default: one robot's modules).
+    #[arg(long, value_name = "N")]
+    pub quantity: Option<u64>,
 }
 
 /// Runs `modgen build`.
 pub fn run(args: BuildArgs) -> Result<(), CliError> {
-    let (_catalog, design) = args.design.resolve()?;
+    let (catalog, design) = args.design.resolve()?;
     let opts = args.checks.options()?;
+    let (rates, quantity) = super::cost::cost_setup(&catalog, args.quantity)?;
     let output = build(&design).map_err(|e| CliError::Failed(format!("geometry: {e}")))?;
     let output = output.checked(&opts).map_err(check_error)?;
+    let output = output
+        .costed(&catalog.electronics, &rates, quantity)
+        .map_err(|e| CliError::Input(e.to_string()))?;
     let files = build_files(&output).map_err(CliError::Failed)?;
     let written = write_atomically(&args.out, &files)
         .map_err(|e| CliError::Failed(format!("cannot write output: {e}")))?;
@@ -99,6 +107,13 @@ pub fn run(args: BuildArgs) -> Result<(), CliError> {
         },
         summary.checks_failed.join(", ")
     );
+    if let Some(c) = &output.cost {
+        let q = c.chosen();
+        println!(
+            "  cost: {:.2} USD per module, {:.2} per robot at {} modules ({:.2} of it parts); DFA index {:.3} (reports/cost.json, reports/bom.csv; `modgen cost` prints the table)",
+            q.per_module_usd, q.per_robot_usd, q.quantity, q.parts_per_module_usd, c.assembly.dfa_index
+        );
+    }
     for w in &summary.warnings {
         println!("  warning: {w}");
     }

@@ -9,6 +9,7 @@
 mod build;
 mod catalog;
 pub mod check;
+mod cost;
 mod design_flags;
 mod gait;
 
@@ -36,6 +37,8 @@ pub enum Command {
     /// Run the design checks: range of motion, linkage, cross-section,
     /// walls and clearances, moldability, machinability.
     Check(check::CheckArgs),
+    /// Bill of materials and cost per module and per robot by quantity.
+    Cost(cost::CostArgs),
     /// Optimise (or evaluate) the rectilinear gait: torques, effort, speed.
     Gait(gait::GaitArgs),
 }
@@ -92,6 +95,7 @@ pub fn run(cli: Cli) -> i32 {
         Command::Build(args) => build::run(args),
         Command::Catalog(args) => catalog::run(args),
         Command::Check(args) => check::run(args),
+        Command::Cost(args) => cost::run(args),
         Command::Gait(args) => gait::run(args),
     };
     match result {

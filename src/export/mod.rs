@@ -46,7 +46,44 @@ pub fn build_files(out: &BuildOutput) -> Result<Vec<OutputFile>, String> {
             bytes: text.into_bytes(),
         });
     }
+    if let Some(cost) = &out.cost {
+        files.extend(cost_files(cost)?);
+    }
+    files.push(OutputFile {
+        path: PathBuf::from("reports/report.pdf"),
+        bytes: crate::report::report_pdf(&crate::report::ReportInputs {
+            design: &out.design,
+            parts: &out.parts,
+            mass: &out.mass,
+            checks: out.checks.as_ref(),
+            cost: out.cost.as_ref(),
+            gait: None,
+        })
+        .map_err(|e| e.to_string())?,
+    });
     Ok(files)
+}
+
+/// `reports/bom.csv`, `reports/bom.json` and `reports/cost.json`.
+fn cost_files(cost: &crate::cost::CostReport) -> Result<Vec<OutputFile>, String> {
+    let json = |v: &serde_json::Value| -> Result<Vec<u8>, String> {
+        Ok((serde_json::to_string_pretty(v).map_err(|e| e.to_string())? + "\n").into_bytes())
+    };
+    let bom = serde_json::to_value(&cost.bom).map_err(|e| e.to_string())?;
+    Ok(vec![
+        OutputFile {
+            path: PathBuf::from("reports/bom.csv"),
+            bytes: crate::cost::bom_csv(&cost.bom).into_bytes(),
+        },
+        OutputFile {
+            path: PathBuf::from("reports/bom.json"),
+            bytes: json(&bom)?,
+        },
+        OutputFile {
+            path: PathBuf::from("reports/cost.json"),
+            bytes: json(&crate::cost::cost_json(cost))?,
+        },
+    ])
 }
 
 /// The files of the gait hand-off: `reports/gait_trajectory.csv` (the
