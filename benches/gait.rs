@@ -2,7 +2,8 @@
 //! 21-sample M3 step (target ≤ 20 µs), optimising the reference cycle
 //! (target < 50 ms), and how both scale with samples M and links N.
 //!
-//! Run: `cargo bench --bench gait -- --warm-up-time 1 --measurement-time 3`.
+//! Run: `cargo bench --bench gait -- --warm-up-time 1 --measurement-time 3`;
+//! the issue-7 comparison alone: `cargo bench --bench gait -- stability_constraints`.
 
 use criterion::{black_box, criterion_group, criterion_main, BenchmarkId, Criterion};
 use modgen::gait::{
@@ -78,5 +79,45 @@ fn optimise_cycle(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, effort_gradient, optimise_cycle);
+/// Issue 7: the reference cycle (six links, closed step 1) optimised with
+/// and without the base-stability constraints, in the same run (target:
+/// with at most 1.5x without).
+fn stability_constraints(c: &mut Criterion) {
+    let mut group = c.benchmark_group("stability_constraints");
+    group.sample_size(10);
+    let params = GaitParams::reference();
+    for (name, base_stability) in [("without", false), ("with", true)] {
+        let opts = OptimiseOptions {
+            base_stability,
+            ..OptimiseOptions::default()
+        };
+        group.bench_function(BenchmarkId::new("links6", name), |b| {
+            b.iter(|| optimise_gait(black_box(&params), &[], Step1Choice::Closed, &opts).unwrap())
+        });
+    }
+    // A cycle the constraints can satisfy: eleven links at 30°, range 60°.
+    let stable = GaitParams {
+        link_count: 11,
+        gait_angle_rad: 30f64.to_radians(),
+        joint_range_rad: 60f64.to_radians(),
+        ..GaitParams::reference()
+    };
+    for (name, base_stability) in [("without", false), ("with", true)] {
+        let opts = OptimiseOptions {
+            base_stability,
+            ..OptimiseOptions::default()
+        };
+        group.bench_function(BenchmarkId::new("links11_30deg", name), |b| {
+            b.iter(|| optimise_gait(black_box(&stable), &[], Step1Choice::Closed, &opts).unwrap())
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(
+    benches,
+    effort_gradient,
+    optimise_cycle,
+    stability_constraints
+);
 criterion_main!(benches);

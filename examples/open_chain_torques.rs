@@ -26,6 +26,8 @@ fn main() {
         mass_kg: l["mass_kg"].as_f64().expect("link.mass_kg"),
         length_m: l["length_m"].as_f64().expect("link.length_m"),
         izz_kg_m2: l["izz_kg_m2"].as_f64().expect("link.izz_kg_m2"),
+        // Not used by the open-chain torques (the base margins only).
+        com_from_rear_m: 0.5 * l["length_m"].as_f64().expect("link.length_m"),
     };
     let torques: Vec<Vec<f64>> = doc["states"]
         .as_array()

@@ -5,10 +5,13 @@ use serde_json::Value;
 use std::path::PathBuf;
 use std::process::{Command, Output};
 
+/// `modgen gait` without the stability search (tests/gait_stability.rs
+/// covers it; here it would only cost time).
 fn modgen(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_modgen"))
         .arg("gait")
         .args(args)
+        .arg("--no-stability-search")
         .output()
         .expect("run modgen")
 }
@@ -42,13 +45,32 @@ fn assert_bad_input(out: &Output, field: &str) {
 
 #[test]
 fn reference_gait_json_has_every_step_and_the_cycle_totals() {
-    let doc = json_of(&modgen(&["--json"]));
+    // The reference model's optimum (no stability constraints): every
+    // step meets the reference constraints; steps 2-4 are flagged for
+    // tipping their base (issue 7), and only for stability (steps 1 and 5
+    // come within the 10 % reserve as well, step 4 slides).
+    let doc = json_of(&modgen(&["--json", "--no-stability"]));
     let steps = doc["steps"].as_array().unwrap();
     assert_eq!(steps.len(), 5);
     let mut sum = 0.0;
     for (i, s) in steps.iter().enumerate() {
         assert_eq!(s["step"], i + 1);
-        assert_eq!(s["feasible"], true, "step {}", i + 1);
+        let names = violation_names(s);
+        assert!(
+            names.iter().all(|n| [
+                "base_tip_far_end",
+                "base_tip_near_end",
+                "base_slide",
+                "tip_wedge",
+                "group_lift"
+            ]
+            .contains(&n.as_str())),
+            "step {}: {names:?}",
+            i + 1
+        );
+        if (1..=3).contains(&i) {
+            assert_eq!(s["feasible"], false, "step {} tips its base", i + 1);
+        }
         let driven = s["driven_joints"].as_u64().unwrap() as usize;
         assert_eq!(s["controls"].as_array().unwrap().len(), driven);
         assert_eq!(s["peak_torque_nm"].as_array().unwrap().len(), driven);
@@ -58,7 +80,7 @@ fn reference_gait_json_has_every_step_and_the_cycle_totals() {
         assert!(
             o["effort_end_n2m2s"].as_f64().unwrap() < o["effort_start_n2m2s"].as_f64().unwrap()
         );
-        assert_eq!(o["constraints_satisfied"], true);
+        assert_eq!(o["constraints_satisfied"], s["feasible"]);
         sum += s["effort_n2m2s"].as_f64().unwrap();
     }
     assert_eq!(steps[0]["mechanism"], "M1", "closed step 1 is the cheaper");

@@ -7,8 +7,8 @@ use crate::export::{write_atomically, OutputFile};
 use crate::gait::bspline::CONTROL_COUNT;
 use crate::gait::gait_run::StepControls;
 use crate::gait::{
-    evaluate_gait, optimise_gait, GaitError, GaitParams, GaitResult, LinkParams, OptimiseOptions,
-    Step1Choice, StepOutcome,
+    evaluate_gait, largest_stable_angle, optimise_gait, smallest_stable_links, GaitError,
+    GaitParams, GaitResult, LinkParams, OptimiseOptions, Step1Choice, StepOutcome,
 };
 use clap::{Args, ValueEnum};
 use serde_json::{json, Value};
@@ -34,9 +34,14 @@ pub struct GaitArgs {
     /// Inertia model instead of a value: `rod` (m l²/12).
     #[arg(long, value_name = "MODEL")]
     pub inertia: Option<String>,
+    /// Link centre of mass: distance from the link's rear joint, m
+    /// [default: half the link length].
+    #[arg(long, value_name = "M", allow_hyphen_values = true)]
+    pub link_com: Option<f64>,
     /// A build's reports/mass.json: link.length_m, link.mass_kg,
-    /// link.izz_kg_m2 and, if present, joint_range_deg.pitch.
-    #[arg(long, value_name = "FILE", conflicts_with_all = ["link_mass", "link_length", "link_inertia", "inertia"])]
+    /// link.izz_kg_m2, link.com_m (its x: the centre of mass ahead of the
+    /// rear pitch axis) and, if present, joint_range_deg.pitch.
+    #[arg(long, value_name = "FILE", conflicts_with_all = ["link_mass", "link_length", "link_inertia", "inertia", "link_com"])]
     pub mass_feed: Option<PathBuf>,
     /// Number of links N (N − 1 steps).
     #[arg(long, value_name = "N", default_value_t = 6)]
@@ -83,6 +88,15 @@ pub struct GaitArgs {
     /// Write the time series of each step as DIR/stepN.csv.
     #[arg(long, value_name = "DIR")]
     pub csv: Option<PathBuf>,
+    /// Optimise without the base-stability constraints (the reference
+    /// model's optimum); the result still reports the margins and is
+    /// flagged where they break.
+    #[arg(long)]
+    pub no_stability: bool,
+    /// Skip the search for the smallest stable number of links and the
+    /// largest stable gait angle (each a series of optimisations).
+    #[arg(long)]
+    pub no_stability_search: bool,
     /// Print one JSON document instead of the text summary.
     #[arg(long)]
     pub json: bool,
@@ -135,10 +149,16 @@ pub fn parse_mass_feed(text: &str, shown: &str) -> Result<(LinkParams, Option<f6
             )
         })
     };
+    let length_m = num("/link/length_m", "m")?;
     let link = LinkParams {
         mass_kg: num("/link/mass_kg", "kg")?,
-        length_m: num("/link/length_m", "m")?,
+        length_m,
         izz_kg_m2: num("/link/izz_kg_m2", "kg·m²")?,
+        // The link frame sits at the rear pitch axis, x towards the head.
+        com_from_rear_m: match doc.pointer("/link/com_m/0") {
+            None => 0.5 * length_m,
+            Some(_) => num("/link/com_m/0", "m")?,
+        },
     };
     let range = match doc.pointer("/joint_range_deg/pitch") {
         None => None,
@@ -178,6 +198,7 @@ fn link_from_args(args: &GaitArgs) -> Result<(LinkParams, Option<f64>), CliError
             mass_kg,
             length_m,
             izz_kg_m2,
+            com_from_rear_m: args.link_com.unwrap_or(0.5 * length_m),
         },
         None,
     ))
@@ -286,22 +307,94 @@ pub fn run(args: GaitArgs) -> Result<(), CliError> {
                 other => other.into(),
             })?
         }
-        None => optimise_gait(&params, &args.steps, step1, &OptimiseOptions::default())?,
+        None => optimise_gait(&params, &args.steps, step1, &options(&args))?,
+    };
+    let search = if args.no_stability_search {
+        None
+    } else {
+        Some(StabilitySearch {
+            smallest_links: smallest_stable_links(&params, step1, &options(&args))?,
+            largest_angle_rad: largest_stable_angle(&params, step1, &options(&args))?,
+        })
     };
     if let Some(dir) = &args.csv {
         write_csv(dir, &result)?;
     }
     if args.json {
-        print_json(&to_json(&result))
+        let mut doc = to_json(&result);
+        doc["stability_search"] = search.map_or(Value::Null, |s| s.to_json());
+        print_json(&doc)
     } else {
-        print_summary(&result);
+        print_summary(&result, search.as_ref());
         Ok(())
     }
+}
+
+fn options(args: &GaitArgs) -> OptimiseOptions {
+    OptimiseOptions {
+        base_stability: !args.no_stability,
+        ..OptimiseOptions::default()
+    }
+}
+
+/// The two fixes for an unstable gait (crate::gait::stability).
+struct StabilitySearch {
+    smallest_links: Option<usize>,
+    largest_angle_rad: Option<f64>,
+}
+
+impl StabilitySearch {
+    fn to_json(&self) -> Value {
+        json!({
+            "smallest_stable_links": self.smallest_links,
+            "largest_stable_angle_rad": self.largest_angle_rad,
+            "largest_stable_angle_deg": self.largest_angle_rad.map(f64::to_degrees),
+        })
+    }
+    fn summary(&self, g: &GaitResult) -> String {
+        let links = self.smallest_links.map_or(
+            "no link count up to 20 gives a stable gait".to_string(),
+            |n| format!("smallest stable number of links {n}"),
+        );
+        let angle = self.largest_angle_rad.map_or(
+            format!("no stable gait angle on {} links", g.params.link_count),
+            |a| {
+                format!(
+                    "largest stable gait angle on {} links {:.2}°",
+                    g.params.link_count,
+                    a.to_degrees()
+                )
+            },
+        );
+        format!(
+            "stability at {:.2}°: {links}; {angle}\n",
+            g.params.gait_angle_rad.to_degrees()
+        )
+    }
+}
+
+fn stability_json(s: &StepOutcome) -> Value {
+    let Some(m) = &s.result.stability else {
+        return Value::Null;
+    };
+    json!({
+        "base_links": m.base.links,
+        "base_weight_n": m.base.weight_n,
+        "base_com_from_base_joint_m": m.base.com_from_near_end_m,
+        "base_weight_moment_nm": m.base.weight_moment_nm(),
+        "min_tip_far_end_margin_nm": m.min_tip_far_end_nm(),
+        "min_tip_near_end_margin_nm": m.min_tip_near_end_nm(),
+        "min_slide_margin_n": m.min_slide_n(),
+        "min_wedge_margin": m.min_wedge(),
+        "min_group_lift_margin_n": m.min_group_lift_n(),
+    })
 }
 
 fn step_json(s: &StepOutcome) -> Value {
     let r = &s.result;
     json!({
+        "base_links": s.result.stability.as_ref().map(|m| m.base.links),
+        "stability": stability_json(s),
         "step": r.step,
         "mechanism": r.mechanism.name(),
         "closed": r.mechanism.is_closed(),
@@ -330,6 +423,7 @@ fn to_json(g: &GaitResult) -> Value {
             "link_mass_kg": p.link.mass_kg,
             "link_length_m": p.link.length_m,
             "link_izz_kg_m2": p.link.izz_kg_m2,
+            "link_com_from_rear_m": p.link.com_from_rear_m,
             "gait_angle_rad": p.gait_angle_rad,
             "step_time_s": p.step_time_s,
             "mu": p.mu,
@@ -354,9 +448,13 @@ fn fmt_list(v: &[f64]) -> String {
 
 /// Prints the text summary; a closed stdout (e.g. a pipe into `head`) is
 /// not worth a panic.
-fn print_summary(g: &GaitResult) {
+fn print_summary(g: &GaitResult, search: Option<&StabilitySearch>) {
     use std::io::Write;
-    let _ = std::io::stdout().write_all(summary(g).as_bytes());
+    let mut text = summary(g);
+    if let Some(s) = search {
+        text += &s.summary(g);
+    }
+    let _ = std::io::stdout().write_all(text.as_bytes());
 }
 
 fn summary(g: &GaitResult) -> String {
@@ -420,6 +518,11 @@ fn csv_text(s: &StepOutcome) -> String {
             "friction_n",
             "base_force_x_n",
             "base_force_y_n",
+            "tip_far_end_margin_nm",
+            "tip_near_end_margin_nm",
+            "slide_margin_n",
+            "wedge_margin",
+            "group_lift_margin_n",
         ]
         .map(String::from),
     );
@@ -434,6 +537,20 @@ fn csv_text(s: &StepOutcome) -> String {
         row.push(opt(&r.friction_n));
         row.push(r.base_force_n.get(m).map_or(f64::NAN, |f| f[0]));
         row.push(r.base_force_n.get(m).map_or(f64::NAN, |f| f[1]));
+        match &r.stability {
+            Some(st) => {
+                for v in [
+                    &st.tip_far_end_nm,
+                    &st.tip_near_end_nm,
+                    &st.slide_n,
+                    &st.wedge,
+                    &st.group_lift_n,
+                ] {
+                    row.push(opt(v));
+                }
+            }
+            None => row.extend([f64::NAN; 5]),
+        }
         let cells: Vec<String> = row
             .iter()
             .map(|v| {

@@ -246,9 +246,11 @@ impl ClosedChain {
     }
 
     /// Reverse mode of [`ClosedChain::solve_structured`] at its solution
-    /// `x`: from ∂L/∂τ_j (`tau_bar`, index j − 1) and ∂L/∂F_R (`normal_bar`),
+    /// `x`: from ∂L/∂τ_j (`tau_bar`, index j − 1), ∂L/∂F_R (`normal_bar`)
+    /// and ∂L/∂F_01 (`base_force_bar`, the force of the base on link 1),
     /// adds the adjoints of the kinematic quantities into `bar` and returns
     /// ∂L/∂sign.
+    #[allow(clippy::too_many_arguments)]
     pub fn solve_adjoint(
         &self,
         kin: &Kin<f64>,
@@ -256,6 +258,7 @@ impl ClosedChain {
         x: &[f64],
         tau_bar: &[f64],
         normal_bar: f64,
+        base_force_bar: [f64; 2],
         bar: &mut KinBar,
     ) -> f64 {
         let k = kin.links;
@@ -281,6 +284,11 @@ impl ClosedChain {
         let mut ugb = [[0.0; 2]; 5];
         let mut nb = normal_bar;
         let mut vxb = 0.0;
+        // F_01 = U_1 + F_R (μ sign, −1).
+        ufb[0][0] += base_force_bar[0];
+        ufb[0][1] += base_force_bar[1];
+        nb += base_force_bar[0] * vx - base_force_bar[1];
+        vxb += base_force_bar[0] * normal;
         // τ_i = Σ_(i'=i..d) −M_i'.
         let mut mb = 0.0;
         let mut mbs = [0.0; 3];

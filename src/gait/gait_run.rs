@@ -124,10 +124,23 @@ pub fn optimise_gait(
         (m.driven_joints(), m.unknowns())
     };
     let results = run_parallel(&jobs, cost, |&(i, k)| {
-        optimise_step(
-            &StepModel::new(plans[i].with_mechanism(variants[i][k]), *params),
-            opts,
-        )
+        let model = StepModel::new(plans[i].with_mechanism(variants[i][k]), *params)
+            .with_stability(opts.base_stability);
+        let stable = optimise_step(&model, opts);
+        if !opts.base_stability || stable.constraints_satisfied {
+            return stable;
+        }
+        // No stable trajectory found: hand back the reference model's
+        // optimum instead if it at least meets the reference constraints
+        // (joint range, clearance, contact), which a penalty pushed
+        // against an unmeetable margin may have given up. Either way the
+        // result is flagged for the stability margins it breaks.
+        let plain = optimise_step(&model.with_stability(false), opts);
+        if tier(&plain) < tier(&stable) {
+            plain
+        } else {
+            stable
+        }
     });
     // Jobs are in (step, variant) order.
     let mut results = results.into_iter();
@@ -144,7 +157,10 @@ pub fn optimise_gait(
             Vec::new()
         };
         let best = (0..runs.len())
-            .min_by(|&a, &b| rank(&runs[a]).total_cmp(&rank(&runs[b])))
+            .min_by(|&a, &b| {
+                let (ra, rb) = (rank(&runs[a]), rank(&runs[b]));
+                ra.0.cmp(&rb.0).then(ra.1.total_cmp(&rb.1))
+            })
             .unwrap_or(0);
         let chosen = runs.swap_remove(best);
         out.push(StepOutcome {
@@ -195,14 +211,21 @@ fn run_parallel<J: Sync, R: Send, K: Ord>(
     done.into_iter().map(|(_, r)| r).collect()
 }
 
-/// Feasible results first, then lower effort.
-fn rank(r: &Optimised) -> f64 {
-    let e = r.effort_end_n2m2s.unwrap_or(f64::INFINITY);
+/// 0: every constraint met; 1: all but the stability margins; 2: worse.
+fn tier(r: &Optimised) -> u8 {
     if r.constraints_satisfied {
-        e
+        0
+    } else if r.result.feasible_ignoring_stability() {
+        1
     } else {
-        1e300 + e.min(1e300)
+        2
     }
+}
+
+/// Feasible results first, then those feasible but for stability, then
+/// lower effort.
+fn rank(r: &Optimised) -> (u8, f64) {
+    (tier(r), r.effort_end_n2m2s.unwrap_or(f64::INFINITY))
 }
 
 /// Given trajectories of one step: its number and its control rows (rad).
@@ -215,12 +238,17 @@ pub struct StepControls {
 }
 
 /// How far a row's repeated end points may sit from the step's boundary
-/// angle, rad (room for decimals written by hand).
-pub const BOUNDARY_TOL_RAD: f64 = 1e-6;
+/// angle, rad: trajectories are usually written with four decimals (0.7854
+/// for π/4 is 7e-6 off), so 1e-3 leaves room for that and for hand-edited
+/// files while still catching a row meant for another step or angle.
+pub const BOUNDARY_TOL_RAD: f64 = 1e-3;
 
 /// Evaluates given trajectories. Step 1 with two rows is the closed M1,
-/// with three the open one. Rows whose ends do not match the boundary
-/// angles are rejected; infeasible trajectories are evaluated and flagged.
+/// with three the open one. Rows whose ends are within
+/// [`BOUNDARY_TOL_RAD`] of the boundary angles are accepted and snapped to
+/// them (the model takes a row's free C1–C3 and the step's exact ends);
+/// rows farther off are rejected; infeasible trajectories are evaluated
+/// and flagged.
 pub fn evaluate_gait(
     params: &GaitParams,
     given: &[StepControls],

@@ -35,6 +35,11 @@ struct Seeds {
     theta: [f64; MAX_JOINTS],
     height: [f64; MAX_LINKS + 1],
     normal: f64,
+    /// ∂L/∂τ_1 and ∂L/∂F_01 from the base-stability margins.
+    tau1: f64,
+    base_force: [f64; 2],
+    /// ∂L/∂(wedge sine).
+    wedge: f64,
     any: bool,
 }
 
@@ -60,6 +65,10 @@ impl StepModel {
         let mut seeds = vec![Seeds::default(); m_count];
         let inv_mg = 1.0 / (self.params.link.mass_kg * GRAVITY_M_S2);
         let inv_l = 1.0 / self.params.link.length_m;
+        let inv_mgl = inv_mg * inv_l;
+        let base = self.base();
+        let mu = self.params.mu;
+        let hold = 1.0 - super::constraints::STABILITY_RESERVE;
         for (c, &w) in fw.constraints.iter().zip(weights) {
             if w == 0.0 {
                 continue;
@@ -74,6 +83,23 @@ impl StepModel {
                 }
                 ConstraintKind::GroundClearance => s.height[c.joint] -= w * inv_l,
                 ConstraintKind::AsinDomain | ConstraintKind::RegularSystem => {}
+                // (τ_1 − (1 − r) W c) / m g l
+                ConstraintKind::BaseTipFarEnd => s.tau1 += w * inv_mgl,
+                // (−τ_1 − (1 − r) (W (L − c) + L F_y)) / m g l
+                ConstraintKind::BaseTipNearEnd => {
+                    s.tau1 -= w * inv_mgl;
+                    s.base_force[1] -= w * hold * base.length_m * inv_mgl;
+                }
+                // (±F_x − (1 − r) μ (W + F_y)) / m g
+                ConstraintKind::BaseSlide => {
+                    let dir = if c.joint == 0 { 1.0 } else { -1.0 };
+                    s.base_force[0] += dir * w * inv_mg;
+                    s.base_force[1] -= hold * mu * w * inv_mg;
+                }
+                // sin 5° − wedge sine
+                ConstraintKind::TipWedge => s.wedge -= w,
+                // −(F_R − (1 + r) F_min) / m g
+                ConstraintKind::GroupLift => s.normal -= w * inv_mg,
             }
         }
         let mech = self.plan.mechanism;
@@ -86,16 +112,34 @@ impl StepModel {
             let mut bar = KinBar::default();
             let mut active = seed.any;
             if mech.is_closed() {
-                if seed.normal != 0.0 || g_tau[m][..d].iter().any(|&v| v != 0.0) {
+                let mut tau_bar = g_tau[m];
+                tau_bar[0] += seed.tau1;
+                let loads_seeded = seed.normal != 0.0
+                    || seed.base_force != [0.0; 2]
+                    || tau_bar[..d].iter().any(|&v| v != 0.0);
+                if loads_seeded || seed.wedge != 0.0 {
                     active = true;
-                    let sign_bar = chain.solve_adjoint(
-                        kin,
-                        fw.sign[m],
-                        &fw.x[m][..n],
-                        &g_tau[m][..d],
-                        seed.normal,
-                        &mut bar,
-                    );
+                    let mut sign_bar = if loads_seeded {
+                        chain.solve_adjoint(
+                            kin,
+                            fw.sign[m],
+                            &fw.x[m][..n],
+                            &tau_bar[..d],
+                            seed.normal,
+                            seed.base_force,
+                            &mut bar,
+                        )
+                    } else {
+                        0.0
+                    };
+                    if seed.wedge != 0.0 {
+                        // wedge sine = (cos φ_k + μ sign sin φ_k) / √(1 + μ²)
+                        let last = kin.links - 1;
+                        let k = seed.wedge / (1.0 + mu * mu).sqrt();
+                        bar.cos_phi[last] += k;
+                        bar.sin_phi[last] += k * mu * fw.sign[m];
+                        sign_bar += k * mu * kin.sin_phi[last];
+                    }
                     if let Friction::Smoothed(eps) = self.friction {
                         let t = fw.sign[m];
                         bar.joint_vel[kin.links][0] += sign_bar * (1.0 - t * t) / eps;
@@ -103,9 +147,16 @@ impl StepModel {
                 }
             } else {
                 for (j, &g) in g_tau[m].iter().enumerate() {
+                    let g = if j == 0 { g + seed.tau1 } else { g };
                     let t = fw.open_torque[m][j];
                     for q in 0..n_p {
                         grad[q] += g * t.d[q];
+                    }
+                }
+                let f = fw.open_base_force[m];
+                for (axis, &g) in seed.base_force.iter().enumerate() {
+                    for q in 0..n_p {
+                        grad[q] += g * f[axis].d[q];
                     }
                 }
             }

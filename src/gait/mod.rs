@@ -19,6 +19,7 @@
 //! | [`gradient`] | the exact gradient through the linear solves |
 //! | [`lbfgs`], [`optimise`] | projected L-BFGS and the augmented Lagrangian |
 //! | [`gait_run`] | the whole gait: optimise or evaluate, totals |
+//! | [`stability`] | base tipping, base sliding, tip wedging, flat-group lift; the smallest stable link count and largest stable angle |
 //!
 //! ## Units
 //! SI throughout: kg, m, kg·m², rad, s, N, N·m; effort in N²·m²·s. Angles
@@ -44,6 +45,7 @@ pub mod lbfgs;
 pub mod lu;
 pub mod newton_euler;
 pub mod optimise;
+pub mod stability;
 pub mod step_model;
 pub mod steps;
 
@@ -51,6 +53,7 @@ pub use constraints::{ConstraintKind, Violation};
 pub use error::GaitError;
 pub use gait_run::{evaluate_gait, optimise_gait, GaitResult, Step1Choice, StepOutcome};
 pub use optimise::{optimise_step, optimise_step_from, OptimiseOptions, Optimised, StartKind};
+pub use stability::{largest_stable_angle, smallest_stable_links, StabilityMargins};
 pub use step_model::{Friction, StepModel, StepResult};
 pub use steps::{gait_steps, Mechanism, StepPlan};
 
@@ -68,15 +71,22 @@ pub struct LinkParams {
     pub length_m: f64,
     /// Centroidal moment of inertia about the pitch axis, kg·m².
     pub izz_kg_m2: f64,
+    /// Distance of the centre of mass from the link's rear (tail-side)
+    /// joint along the link, m (the mass feed's `link.com_m[0]`; l/2 for a
+    /// uniform link). The base-stability margins use it (where the mass
+    /// sits decides how much moment a lying base holds); the moving links'
+    /// dynamics keep the spec's centroid at mid-link.
+    pub com_from_rear_m: f64,
 }
 
 impl LinkParams {
-    /// A thin rod: I = m l² / 12.
+    /// A thin rod: I = m l² / 12, centre of mass at mid-link.
     pub fn thin_rod(mass_kg: f64, length_m: f64) -> Self {
         LinkParams {
             mass_kg,
             length_m,
             izz_kg_m2: mass_kg * length_m * length_m / 12.0,
+            com_from_rear_m: 0.5 * length_m,
         }
     }
 }
@@ -140,6 +150,17 @@ impl GaitParams {
         within("link-length", self.link.length_m, 1e2, "m")?;
         within("link-inertia", self.link.izz_kg_m2, 1e3, "kg·m²")?;
         within("step-time", self.step_time_s, 1e4, "s")?;
+        let com = self.link.com_from_rear_m;
+        if !(com.is_finite() && (0.0..=self.link.length_m).contains(&com)) {
+            return Err(GaitError::bad(
+                "link-com",
+                format!("{com:?}"),
+                &format!(
+                    "the centre of mass's distance from the rear joint, from 0 to the link length {} m",
+                    self.link.length_m
+                ),
+            ));
+        }
         if !LINK_COUNT_RANGE.contains(&self.link_count) {
             return Err(GaitError::bad(
                 "links",

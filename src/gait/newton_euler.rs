@@ -114,6 +114,7 @@ mod tests {
             mass_kg: 0.3,
             length_m: 0.25,
             izz_kg_m2: 0.004,
+            com_from_rear_m: 0.125,
         };
         let mut seed = 11u64;
         for _ in 0..200 {
@@ -143,6 +144,7 @@ mod tests {
             mass_kg: 0.015,
             length_m: 0.14,
             izz_kg_m2: 0.015 * 0.14 * 0.14 / 12.0,
+            com_from_rear_m: 0.07,
         };
         let t = open_chain_torques(&link, &[0.0; 3], &[0.0; 3], &[0.0; 3]);
         let mgl = link.mass_kg * GRAVITY_M_S2 * link.length_m;

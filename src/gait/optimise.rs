@@ -68,6 +68,11 @@ pub struct OptimiseOptions {
     /// Run the smoothed-friction stages before the true model (slower,
     /// markedly lower and more consistent optima). Default on.
     pub friction_homotopy: bool,
+    /// Constrain the base- and contact-stability margins (base tipping
+    /// both ways, base sliding, tip wedging, M3's flat group lifting).
+    /// Default on; off reproduces the reference model's optimum, which
+    /// the results then report as unstable where it is.
+    pub base_stability: bool,
 }
 
 impl Default for OptimiseOptions {
@@ -78,6 +83,7 @@ impl Default for OptimiseOptions {
             feasibility_tol: 1e-7,
             inner: ProjectedLbfgs::default(),
             friction_homotopy: true,
+            base_stability: true,
         }
     }
 }
@@ -310,6 +316,18 @@ fn optimise_from(
 /// reference gait are of order 0.1 m/s).
 const FRICTION_STAGES_M_S: [f64; 2] = [1e-2, 1e-3];
 
+/// Outer iterations without progress on the violation before a stage gives
+/// up (see [`augmented_lagrangian`]).
+const STALL_OUTER: usize = 3;
+
+/// Violations (scaled) below this never count as a stall: small ones still
+/// fall with more penalty.
+const STALL_MIN_VIOLATION: f64 = 1e-3;
+
+/// Nor below this penalty ρ: at moderate penalties a feasible problem may
+/// still be on its way back from the effort-dominated first subproblems.
+const STALL_MIN_PENALTY: f64 = 1e5;
+
 /// Work done, summed over stages.
 struct Counts {
     iterations: usize,
@@ -341,6 +359,7 @@ fn augmented_lagrangian(
         last: None,
     };
     let mut previous = f64::INFINITY;
+    let (mut least, mut stalled) = (f64::INFINITY, 0);
     for _ in 0..opts.max_outer {
         counts.outer += 1;
         let Some(run) = opts.inner.minimise(&mut al, &p, &lo, &hi) else {
@@ -362,6 +381,19 @@ fn augmented_lagrangian(
         if worst <= opts.feasibility_tol && (run.converged || run.iterations <= 1) {
             break;
         }
+        // Stop when the violation has not fallen by a tenth in
+        // STALL_OUTER outer iterations at a large penalty: the
+        // constraints cannot be met from here (a base that cannot hold,
+        // say), and more penalty only costs time.
+        if worst <= STALL_MIN_VIOLATION || worst < 0.9 * least || al.rho < STALL_MIN_PENALTY {
+            least = least.min(worst);
+            stalled = 0;
+        } else {
+            stalled += 1;
+            if stalled >= STALL_OUTER {
+                break;
+            }
+        }
         if worst > 0.25 * previous {
             al.rho = (al.rho * 10.0).min(1e10);
         }
@@ -378,7 +410,7 @@ fn score(model: &StepModel, p: &[f64], tol: f64) -> f64 {
     match model.forward(p) {
         Ok(fw) => {
             let worst = fw.constraints.iter().fold(0.0f64, |m, c| m.max(c.value));
-            if worst <= tol && model.evaluate(p).feasible() {
+            if worst <= tol && model.violations(&fw).is_empty() {
                 fw.effort
             } else {
                 1e300 * (1.0 + worst.min(1e300))

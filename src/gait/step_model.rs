@@ -13,6 +13,7 @@ use super::effort;
 use super::kinematics::{kinematics, Kin};
 use super::lu::MAX_N;
 use super::newton_euler::open_chain;
+use super::stability::{wedge_sine, wedge_sine_limit, LyingGroup, StabilityMargins};
 use super::steps::{Mechanism, StepPlan};
 use super::{GaitParams, GRAVITY_M_S2};
 use serde::Serialize;
@@ -47,6 +48,10 @@ pub struct StepModel {
     pub params: GaitParams,
     /// The friction law (Coulomb unless the optimiser smooths it).
     pub friction: Friction,
+    /// Whether the base- and contact-stability margins are among the
+    /// constraints the forward pass hands the optimiser (default on).
+    /// Reports judge them either way.
+    pub stability: bool,
     basis: Vec<Basis>,
 }
 
@@ -59,8 +64,9 @@ pub(crate) struct Forward {
     pub sign: Vec<f64>,
     /// Open chain: torques with their derivatives, per sample.
     pub open_torque: Vec<[Dual; 3]>,
-    /// Open chain: force of the base on link 1, per sample, N.
-    pub open_base_force: Vec<[f64; 2]>,
+    /// Open chain: force of the base on link 1 with its derivatives, per
+    /// sample, N.
+    pub open_base_force: Vec<[Dual; 2]>,
     /// Driven torques [joint][sample], N·m.
     pub torque_nm: Vec<Vec<f64>>,
     pub effort: f64,
@@ -99,6 +105,9 @@ pub struct StepResult {
     /// Friction coefficient the base needs per sample, |F_x| / (W_base + F_y);
     /// `None` where the base would lift.
     pub base_friction_demand: Vec<Option<f64>>,
+    /// Base- and contact-stability margins per sample (`None` where the
+    /// dynamics are undefined).
+    pub stability: Option<StabilityMargins>,
     /// Broken constraints (empty when feasible).
     pub violations: Vec<Violation>,
 }
@@ -107,6 +116,11 @@ impl StepResult {
     /// Whether every constraint holds.
     pub fn feasible(&self) -> bool {
         self.violations.is_empty()
+    }
+    /// Whether every constraint of the reference model holds (joint range,
+    /// clearance, normal force, asin domain), the stability margins aside.
+    pub fn feasible_ignoring_stability(&self) -> bool {
+        self.violations.iter().all(|v| v.constraint.is_stability())
     }
     /// Peak |τ| per driven joint, N·m.
     pub fn peak_torque_nm(&self) -> Vec<f64> {
@@ -153,6 +167,19 @@ impl StepResult {
     }
 }
 
+/// One sample's loads on the base and the sliding contact.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct SampleLoads {
+    /// Force of the base on link 1, N.
+    pub force_n: [f64; 2],
+    /// Torque of the base on link 1, N·m.
+    pub tau1_nm: f64,
+    /// Normal force at the sliding contact, N (closed chains).
+    pub normal_n: Option<f64>,
+    /// Wedge sine of the tip link (closed chains).
+    pub wedge: Option<f64>,
+}
+
 /// Why a forward pass has no result.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) enum Undefined {
@@ -173,7 +200,104 @@ impl StepModel {
             plan,
             params,
             friction: Friction::Coulomb,
+            stability: true,
             basis,
+        }
+    }
+
+    /// The same step with the stability constraints on or off for the
+    /// optimiser.
+    pub fn with_stability(&self, stability: bool) -> StepModel {
+        StepModel {
+            stability,
+            ..self.clone()
+        }
+    }
+
+    /// The base of this step.
+    pub fn base(&self) -> LyingGroup {
+        LyingGroup::base(&self.params.link, self.plan.base_links, self.plan.mirrored)
+    }
+
+    /// M3's flat group (`None` for the other mechanisms).
+    pub fn flat_group(&self) -> Option<LyingGroup> {
+        (self.plan.mechanism == Mechanism::M3).then(|| {
+            LyingGroup::flat_group(&self.params.link, self.plan.flat_links, self.plan.mirrored)
+        })
+    }
+
+    /// One sample's loads on the base and the contact: force and torque
+    /// of the base on link 1 (N, N·m), the tip's normal force (N) and
+    /// wedge sine (closed chains only).
+    pub(crate) fn sample_loads(&self, fw: &Forward, m: usize) -> SampleLoads {
+        if self.plan.mechanism.is_closed() {
+            let chain = self.closed_chain();
+            let x = &fw.x[m];
+            let kin = &fw.kin[m];
+            let last = kin.links - 1;
+            SampleLoads {
+                force_n: [x[0], x[1]],
+                tau1_nm: x[chain.torque_index(1)],
+                normal_n: Some(x[chain.normal_index()]),
+                wedge: Some(wedge_sine(
+                    self.params.mu,
+                    fw.sign[m],
+                    kin.sin_phi[last],
+                    kin.cos_phi[last],
+                )),
+            }
+        } else {
+            let f = fw.open_base_force[m];
+            SampleLoads {
+                force_n: [f[0].v, f[1].v],
+                tau1_nm: fw.open_torque[m][0].v,
+                normal_n: None,
+                wedge: None,
+            }
+        }
+    }
+
+    /// The stability constraints of one sample, scaled (moments over
+    /// m g l, forces over m g).
+    fn stability_constraints(&self, m: usize, loads: &SampleLoads, out: &mut Vec<Sampled>) {
+        let mg = self.params.link.mass_kg * GRAVITY_M_S2;
+        let mgl = mg * self.params.link.length_m;
+        let base = self.base();
+        let mu = self.params.mu;
+        let hold = 1.0 - constraints::STABILITY_RESERVE;
+        let [fx, fy] = loads.force_n;
+        let mut push = |kind, joint, value| {
+            out.push(Sampled {
+                kind,
+                sample: m,
+                joint,
+                value,
+            })
+        };
+        // τ_1 ≤ (1 − r) W c and −τ_1 ≤ (1 − r) (W (L − c) + L F_y).
+        push(
+            ConstraintKind::BaseTipFarEnd,
+            0,
+            (loads.tau1_nm - hold * base.weight_moment_nm()) / mgl,
+        );
+        push(
+            ConstraintKind::BaseTipNearEnd,
+            0,
+            (-loads.tau1_nm - hold * base.near_end_hold_nm(fy)) / mgl,
+        );
+        let normal_load = hold * mu * (base.weight_n + fy);
+        push(ConstraintKind::BaseSlide, 0, (fx - normal_load) / mg);
+        push(ConstraintKind::BaseSlide, 1, (-fx - normal_load) / mg);
+        if let Some(w) = loads.wedge {
+            push(ConstraintKind::TipWedge, 0, wedge_sine_limit() - w);
+        }
+        if let (Some(group), Some(normal)) = (self.flat_group(), loads.normal_n) {
+            push(
+                ConstraintKind::GroupLift,
+                0,
+                -(normal - (1.0 + constraints::STABILITY_RESERVE) * group.min_normal_force_n())
+                    / mg,
+            );
         }
     }
 
@@ -359,6 +483,10 @@ impl StepModel {
                 });
                 fw.x.push(x);
                 fw.sign.push(sign);
+                if self.stability {
+                    let loads = self.sample_loads(&fw, m);
+                    self.stability_constraints(m, &loads, &mut fw.constraints);
+                }
             } else {
                 let (th, thd, thdd) = self.driven_state(m, p);
                 let (mut phi, mut omega, mut alpha) = (th, thd, thdd);
@@ -372,7 +500,11 @@ impl StepModel {
                     fw.torque_nm[j].push(t[j].v);
                 }
                 fw.open_torque.push([t[0], t[1], t[2]]);
-                fw.open_base_force.push([f[0].v, f[1].v]);
+                fw.open_base_force.push([f[0], f[1]]);
+                if self.stability {
+                    let loads = self.sample_loads(&fw, m);
+                    self.stability_constraints(m, &loads, &mut fw.constraints);
+                }
             }
         }
         let dt = self.dt_s();
@@ -404,15 +536,25 @@ impl StepModel {
             kin.links
         };
         let inv_l = 1.0 / self.params.link.length_m;
+        let clearance = self.floor_clearance_m(m);
         for i in 1..=last {
             let y = kin.joint_pos[i][1];
             out.push(Sampled {
                 kind: ConstraintKind::GroundClearance,
                 sample: m,
                 joint: i,
-                value: -y * inv_l,
+                value: (clearance - y) * inv_l,
             });
         }
+    }
+
+    /// The floor clearance a lifted joint needs at sample `m`, m
+    /// ([`constraints::FLOOR_CLEARANCE_FRAC`]).
+    fn floor_clearance_m(&self, m: usize) -> f64 {
+        let u = m as f64 / (self.params.samples - 1) as f64;
+        constraints::FLOOR_CLEARANCE_FRAC
+            * self.params.link.length_m
+            * constraints::clearance_ramp(u)
     }
 
     /// Effort (N²·m²·s) and its gradient w.r.t. p; `None` where undefined.
@@ -444,9 +586,18 @@ impl StepModel {
             friction_n: Vec::new(),
             base_force_n: Vec::new(),
             base_friction_demand: Vec::new(),
+            stability: None,
             violations: Vec::new(),
         };
-        let fw = match self.forward(p) {
+        // Reports judge stability whether or not the optimiser was told to.
+        let judge;
+        let this = if self.stability {
+            self
+        } else {
+            judge = self.with_stability(true);
+            &judge
+        };
+        let fw = match this.forward(p) {
             Ok(fw) => fw,
             Err(Undefined::Asin { sample, argument }) => {
                 res.violations.push(Violation {
@@ -469,7 +620,7 @@ impl StepModel {
                 return res;
             }
         };
-        self.fill_result(&fw, &mut res);
+        this.fill_result(&fw, &mut res);
         res
     }
 
@@ -496,8 +647,13 @@ impl StepModel {
                     .collect();
             res.base_force_n = fw.x.iter().map(|x| [x[0], x[1]]).collect();
         } else {
-            res.base_force_n = fw.open_base_force.clone();
+            res.base_force_n = fw
+                .open_base_force
+                .iter()
+                .map(|f| [f[0].v, f[1].v])
+                .collect();
         }
+        res.stability = Some(self.margins(fw));
         let base_weight_n = self.plan.base_links as f64 * link.mass_kg * GRAVITY_M_S2;
         res.base_friction_demand = res
             .base_force_n
@@ -510,8 +666,67 @@ impl StepModel {
         res.violations = self.violations(fw);
     }
 
+    /// A stability condition at one sample as (demand, what is allowed,
+    /// the reserve included): torque at the base joint against (1 − r) of
+    /// the weight moment (far end), the reverse torque against (1 − r) of
+    /// what holds the near end, |F_x| against (1 − r) μ (W + F_y), the
+    /// wedge sine against sin 5°, F_R against (1 + r) times the flat
+    /// group's minimum. The first three must stay at or below their limit,
+    /// the last two at or above.
+    fn stability_value_limit(&self, kind: ConstraintKind, fw: &Forward, m: usize) -> (f64, f64) {
+        let loads = self.sample_loads(fw, m);
+        let base = self.base();
+        let [fx, fy] = loads.force_n;
+        let r = constraints::STABILITY_RESERVE;
+        match kind {
+            ConstraintKind::BaseTipFarEnd => (loads.tau1_nm, (1.0 - r) * base.weight_moment_nm()),
+            ConstraintKind::BaseTipNearEnd => {
+                (-loads.tau1_nm, (1.0 - r) * base.near_end_hold_nm(fy))
+            }
+            ConstraintKind::BaseSlide => {
+                (fx.abs(), (1.0 - r) * self.params.mu * (base.weight_n + fy))
+            }
+            ConstraintKind::TipWedge => (loads.wedge.unwrap_or(1.0), wedge_sine_limit()),
+            _ => (
+                loads.normal_n.unwrap_or(0.0),
+                (1.0 + r) * self.flat_group().map_or(0.0, |g| g.min_normal_force_n()),
+            ),
+        }
+    }
+
+    /// Every stability margin at every sample, physical units.
+    fn margins(&self, fw: &Forward) -> StabilityMargins {
+        let base = self.base();
+        let group = self.flat_group();
+        let mut out = StabilityMargins {
+            base,
+            flat_group: group,
+            tip_far_end_nm: Vec::with_capacity(fw.kin.len()),
+            tip_near_end_nm: Vec::with_capacity(fw.kin.len()),
+            slide_n: Vec::with_capacity(fw.kin.len()),
+            wedge: Vec::new(),
+            group_lift_n: Vec::new(),
+        };
+        for m in 0..fw.kin.len() {
+            let loads = self.sample_loads(fw, m);
+            out.tip_far_end_nm
+                .push(base.tip_far_end_margin_nm(loads.tau1_nm));
+            out.tip_near_end_nm
+                .push(base.tip_near_end_margin_nm(loads.tau1_nm, loads.force_n[1]));
+            out.slide_n
+                .push(base.slide_margin_n(self.params.mu, loads.force_n));
+            if let Some(w) = loads.wedge {
+                out.wedge.push(w - wedge_sine_limit());
+            }
+            if let (Some(g), Some(n)) = (group, loads.normal_n) {
+                out.group_lift_n.push(n - g.min_normal_force_n());
+            }
+        }
+        out
+    }
+
     /// The worst violation per (kind, joint), in physical units.
-    fn violations(&self, fw: &Forward) -> Vec<Violation> {
+    pub(crate) fn violations(&self, fw: &Forward) -> Vec<Violation> {
         let range = self.params.joint_range_rad;
         let l = self.params.link.length_m;
         let mg = self.params.link.mass_kg * GRAVITY_M_S2;
@@ -522,6 +737,7 @@ impl StepModel {
                 ConstraintKind::GroundClearance => c.value * l - constraints::GROUND_TOL_M,
                 ConstraintKind::NormalForce => c.value * mg - constraints::NORMAL_FORCE_TOL_N,
                 ConstraintKind::AsinDomain | ConstraintKind::RegularSystem => c.value,
+                _ => c.value - constraints::STABILITY_TOL,
             };
             if excess <= 0.0 {
                 continue;
@@ -542,10 +758,19 @@ impl StepModel {
                         let th = k.theta[joint];
                         (Some(joint + 1), th, range.copysign(th))
                     }
-                    ConstraintKind::GroundClearance => {
-                        (Some(joint + 1), k.joint_pos[joint][1], 0.0)
+                    ConstraintKind::GroundClearance => (
+                        Some(joint + 1),
+                        k.joint_pos[joint][1],
+                        self.floor_clearance_m(sample),
+                    ),
+                    ConstraintKind::NormalForce => {
+                        (None, fw.x[sample][self.closed_chain().normal_index()], 0.0)
                     }
-                    _ => (None, fw.x[sample][self.closed_chain().normal_index()], 0.0),
+                    ConstraintKind::AsinDomain | ConstraintKind::RegularSystem => (None, 0.0, 0.0),
+                    stability => {
+                        let (value, limit) = self.stability_value_limit(stability, fw, sample);
+                        (None, value, limit)
+                    }
                 };
                 let _ = l;
                 Violation {

@@ -4,15 +4,18 @@
 //!
 //! For N links there are N − 1 steps: M1 and M2 form the three-link bump at
 //! the tail, N − 5 M3 steps move it one link per step toward the head (the
-//! flat links behind it slide as one rigid group of `flat_links` links), and
-//! the mirrored M2 and M1 flatten it at the head with the tail as the base.
-//! For N = 6 this is exactly the reference five-step gait.
+//! flat links on one side slide as one rigid group of `flat_links` links,
+//! the longer flat stretch on the other side is the base: the head side
+//! while the bump is in the tail half, the tail side, mirrored, once it is
+//! in the head half, so that no step stands on a needlessly short base),
+//! and the mirrored M2 and M1 flatten it at the head with the tail as the
+//! base. For N = 6 this is exactly the reference five-step gait.
 
 use serde::Serialize;
 
 /// The mechanism of one step (local numbering: base link 0, moving links
 /// 1, 2, … away from it).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
 pub enum Mechanism {
     /// Three links lifted clear of the ground, all three joints driven.
     M1Open,
@@ -159,16 +162,33 @@ pub fn gait_steps(link_count: usize, alpha_rad: f64) -> Vec<StepPlan> {
         0,
     ));
     for s in 3..=n.saturating_sub(3) {
-        // The bump moves from links b..b+2 to b−1..b+1, b = N − s.
+        // The bump moves from links b..b+2 to b−1..b+1, b = N − s. The
+        // base is the longer of the two flat stretches: the head side
+        // (links 1..b−2, the tail side sliding as the flat group), or, when
+        // the tail side is longer, the tail (links b+3..N), the head side
+        // sliding: the mirrored M3, its twin reversed in time with the
+        // joints in reverse order, like the mirrored M2 and M1.
         let b = n - s;
-        steps.push(make(
-            s,
-            Mechanism::M3,
-            false,
-            (b - 2..=b + 2).collect(),
-            b - 2,
-            s - 2,
-        ));
+        let (head, tail) = (b - 2, n - b - 2);
+        if tail > head {
+            steps.push(make(
+                s,
+                Mechanism::M3,
+                true,
+                (b - 2..=b + 2).rev().collect(),
+                tail,
+                head,
+            ));
+        } else {
+            steps.push(make(
+                s,
+                Mechanism::M3,
+                false,
+                (b - 2..=b + 2).collect(),
+                head,
+                tail,
+            ));
+        }
     }
     steps.push(make(n - 2, Mechanism::M2, true, vec![4, 3, 2, 1], n - 4, 0));
     steps.push(make(n - 1, Mechanism::M1, true, vec![3, 2, 1], n - 3, 0));
@@ -232,6 +252,22 @@ mod tests {
             g = apply_step(&g, plan);
             assert_eq!(&g, want, "after step {}", plan.step);
         }
+    }
+
+    #[test]
+    fn middle_steps_stand_on_the_longer_flat_stretch() {
+        // N = 9: the bump moves through links 5..7 → 2..4 in steps 3..6;
+        // the base is the head side while it is longer, then the tail.
+        let s = gait_steps(9, 0.5);
+        let middle: Vec<_> = s[2..6]
+            .iter()
+            .map(|p| (p.mirrored, p.base_links, p.flat_links))
+            .collect();
+        assert_eq!(
+            middle,
+            vec![(false, 4, 1), (false, 3, 2), (true, 3, 2), (true, 4, 1)]
+        );
+        assert_eq!(s[4].global_joints, vec![6, 5, 4, 3, 2]);
     }
 
     #[test]

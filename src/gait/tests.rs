@@ -24,6 +24,14 @@ fn reference_link() -> LinkParams {
     GaitParams::reference().link
 }
 
+/// The optimiser as the reference model has it: no stability constraints.
+fn reference_model_opts() -> OptimiseOptions {
+    OptimiseOptions {
+        base_stability: false,
+        ..OptimiseOptions::default()
+    }
+}
+
 // ---------------------------------------------------------------------------
 // Open chain against an independent Lagrangian.
 
@@ -115,6 +123,7 @@ fn open_chain_matches_an_independent_lagrangian_on_random_states() {
         mass_kg: 0.2,
         length_m: 0.3,
         izz_kg_m2: 0.003,
+        com_from_rear_m: 0.15,
     };
     let mut rng = Rng(3);
     for _ in 0..100 {
@@ -372,7 +381,7 @@ fn random_points(model: &StepModel, rng: &mut Rng, count: usize, h: f64) -> Vec<
             .map(|(v, (l, u))| (v + rng.uniform(-0.15, 0.15)).clamp(*l, *u))
             .collect();
         let Ok(fw) = model.forward(&p) else { continue };
-        if !model.evaluate(&p).feasible() {
+        if !model.evaluate(&p).feasible_ignoring_stability() {
             continue;
         }
         let stable = (0..p.len()).all(|q| {
@@ -454,6 +463,8 @@ fn constraint_gradients_match_central_differences() {
     for model in all_models(GaitParams::reference()) {
         for p in random_points(&model, &mut rng, 2, h) {
             let fw = model.forward(&p).unwrap();
+            // The stability margins are among the weighted constraints.
+            assert!(fw.constraints.iter().any(|c| c.kind.is_stability()));
             let w: Vec<f64> = fw
                 .constraints
                 .iter()
@@ -494,23 +505,34 @@ fn constraint_gradients_match_central_differences() {
 
 #[test]
 fn optimiser_lowers_every_reference_step_from_a_feasible_straight_start() {
+    // The reference model's constraints (no stability): the issue-3 behaviour.
     let with_and_without_homotopy = [
-        OptimiseOptions::default(),
+        reference_model_opts(),
         OptimiseOptions {
             friction_homotopy: false,
-            ..Default::default()
+            ..reference_model_opts()
         },
     ];
     for (model, opts) in all_models(GaitParams::reference())
         .into_iter()
-        .flat_map(|m| with_and_without_homotopy.map(|o| (m.clone(), o)))
+        .flat_map(|m| with_and_without_homotopy.map(|o| (m.with_stability(false), o)))
     {
         let o = optimise_step(&model, &opts);
-        assert_eq!(o.start, StartKind::StraightLine, "step {}", model.plan.step);
+        // The open step 1's straight line drags its tip along the floor
+        // (φ3 = −φ1 throughout): a joint parked on the floor, which the
+        // floor-clearance ramp rules out, so its start is searched.
+        let expected = if model.plan.mechanism == Mechanism::M1Open {
+            StartKind::Searched
+        } else {
+            StartKind::StraightLine
+        };
+        assert_eq!(o.start, expected, "step {}", model.plan.step);
         assert!(
-            o.constraints_satisfied,
+            o.result.feasible_ignoring_stability(),
             "step {} {:?}: {:?}",
-            model.plan.step, model.plan.mechanism, o.result.violations
+            model.plan.step,
+            model.plan.mechanism,
+            o.result.violations
         );
         let (start, end) = (o.effort_start_n2m2s.unwrap(), o.effort_end_n2m2s.unwrap());
         assert!(
@@ -527,7 +549,8 @@ fn optimiser_lowers_every_reference_step_from_a_feasible_straight_start() {
 #[test]
 fn optimiser_searches_a_feasible_start_from_an_infeasible_guess() {
     let params = GaitParams::reference();
-    let model = StepModel::new(gait_steps(6, params.gait_angle_rad)[0].clone(), params);
+    let model = StepModel::new(gait_steps(6, params.gait_angle_rad)[0].clone(), params)
+        .with_stability(false);
     // Joint 1 dips below the level: joint 2 underground at mid-step.
     let guess = vec![-0.2, -0.2, -0.1, 0.2, 0.2, 0.0];
     let r = model.evaluate(&guess);
@@ -537,22 +560,35 @@ fn optimiser_searches_a_feasible_start_from_an_infeasible_guess() {
                 .iter()
                 .any(|v| v.constraint == ConstraintKind::GroundClearance)
     );
-    let o = optimise_step_from(&model, &guess, &OptimiseOptions::default());
+    let o = optimise_step_from(&model, &guess, &reference_model_opts());
     assert_eq!(o.start, StartKind::Searched);
-    assert!(o.constraints_satisfied, "{:?}", o.result.violations);
+    assert!(
+        o.result.feasible_ignoring_stability(),
+        "{:?}",
+        o.result.violations
+    );
     assert!(o.effort_end_n2m2s.unwrap() <= o.effort_start_n2m2s.unwrap());
     // From a guess where the dynamics are undefined (link 3 cannot reach
     // the ground) the search first pulls the controls back.
     let undefined = vec![-0.4, -0.4, -0.4, -0.6, -0.7, -0.75];
     assert!(model.effort(&undefined).is_none());
-    let o = optimise_step_from(&model, &undefined, &OptimiseOptions::default());
+    let o = optimise_step_from(&model, &undefined, &reference_model_opts());
     assert_eq!(o.start, StartKind::Searched);
-    assert!(o.constraints_satisfied, "{:?}", o.result.violations);
+    assert!(
+        o.result.feasible_ignoring_stability(),
+        "{:?}",
+        o.result.violations
+    );
 }
 
 fn total_optimum(params: &GaitParams) -> f64 {
-    let g = optimise_gait(params, &[], Step1Choice::Best, &OptimiseOptions::default()).unwrap();
-    assert!(g.feasible, "every step feasible");
+    let g = optimise_gait(params, &[], Step1Choice::Best, &reference_model_opts()).unwrap();
+    assert!(
+        g.steps
+            .iter()
+            .all(|s| s.result.feasible_ignoring_stability()),
+        "every step feasible"
+    );
     g.total_effort_n2m2s.unwrap()
 }
 
@@ -606,8 +642,13 @@ fn reference_halving_the_step_time_raises_effort_rate_and_peak_torque() {
             step_time_s: t_s,
             ..GaitParams::reference()
         };
-        let g = optimise_gait(&p, &[], Step1Choice::Best, &OptimiseOptions::default()).unwrap();
-        assert!(g.feasible, "t_s {t_s}");
+        let g = optimise_gait(&p, &[], Step1Choice::Best, &reference_model_opts()).unwrap();
+        assert!(
+            g.steps
+                .iter()
+                .all(|s| s.result.feasible_ignoring_stability()),
+            "t_s {t_s}"
+        );
         let peak = g
             .steps
             .iter()
@@ -642,10 +683,14 @@ fn n_link_gaits_optimise_to_feasible_results() {
             link_count: n,
             ..GaitParams::reference()
         };
-        let g =
-            optimise_gait(&params, &[], Step1Choice::Best, &OptimiseOptions::default()).unwrap();
+        let g = optimise_gait(&params, &[], Step1Choice::Best, &reference_model_opts()).unwrap();
         assert_eq!(g.steps.len(), n - 1);
-        assert!(g.feasible, "N {n}");
+        assert!(
+            g.steps
+                .iter()
+                .all(|s| s.result.feasible_ignoring_stability()),
+            "N {n}"
+        );
         for s in &g.steps {
             let o = s.optimisation.as_ref().unwrap();
             assert!(
@@ -750,4 +795,225 @@ fn effort_central_differences(model: &StepModel, p: &[f64], h: f64) -> Vec<f64> 
             (model.effort(&a).unwrap() - model.effort(&b).unwrap()) / (2.0 * h)
         })
         .collect()
+}
+
+// ---------------------------------------------------------------------------
+// Base and contact stability (issue 7).
+
+/// A step that holds `rest` (local joint angles) for its whole duration,
+/// on a base of `base_links`, evaluated: every sample is the static pose.
+fn at_rest(
+    mechanism: Mechanism,
+    rest: &[f64],
+    base_links: usize,
+    mirrored: bool,
+    link: LinkParams,
+) -> StepResult {
+    let params = GaitParams {
+        link,
+        ..GaitParams::reference()
+    };
+    let plan = StepPlan {
+        step: 1,
+        mechanism,
+        mirrored,
+        global_joints: (1..=mechanism.joints()).collect(),
+        start_rad: rest.to_vec(),
+        end_rad: rest.to_vec(),
+        base_links,
+        flat_links: 0,
+    };
+    let model = StepModel::new(plan, params);
+    let p = model.straight_line();
+    model.evaluate(&p)
+}
+
+#[test]
+fn stability_margins_match_hand_statics_of_a_bump_at_rest() {
+    // The three-link bump at the end of step 1, φ = (α, 0, −α), at rest:
+    // F_R = mg/2, F_01 = (0, 5mg/2), τ_1 = mgl (1 + 2 cos α) (the static
+    // test above). A base of n uniform links holds W c = n² mgl / 2 about
+    // the base joint, and W (L − c) + L F_y = n² mgl / 2 + 5 n mgl / 2
+    // about its far end; it slides at μ (n mg + 5 mg / 2).
+    let link = reference_link();
+    let (mg, mgl) = (
+        link.mass_kg * GRAVITY_M_S2,
+        link.mass_kg * GRAVITY_M_S2 * link.length_m,
+    );
+    let a = 45f64.to_radians();
+    let tau1 = mgl * (1.0 + 2.0 * a.cos());
+    let close = |x: f64, y: f64| (x - y).abs() < 1e-12;
+    for n in 1..=3 {
+        let r = at_rest(Mechanism::M1, &[a, -a, -a], n, false, link);
+        let m = r.stability.as_ref().unwrap();
+        let nf = n as f64;
+        for k in 0..r.time_s.len() {
+            assert!(
+                close(m.tip_far_end_nm[k], nf * nf * mgl / 2.0 - tau1),
+                "n {n}"
+            );
+            assert!(
+                close(
+                    m.tip_near_end_nm[k],
+                    tau1 + nf * nf * mgl / 2.0 + 2.5 * nf * mgl
+                ),
+                "n {n}"
+            );
+            assert!(close(m.slide_n[k], 0.4 * (nf * mg + 2.5 * mg)), "n {n}");
+        }
+        // 1 and 2 links tip (0.5 and 2 mgl against 2.41 mgl), 3 hold (4.5).
+        let tips = r
+            .violations
+            .iter()
+            .any(|v| v.constraint == ConstraintKind::BaseTipFarEnd);
+        assert_eq!(tips, n < 3, "n {n}: {:?}", r.violations);
+    }
+}
+
+#[test]
+fn the_base_weight_moment_follows_the_links_centre_of_mass() {
+    // A two-link base with its mass 0.3 l ahead of each link's rear joint:
+    // about the base joint (a head-side base pivots at its rear end)
+    // c = l/2 + 0.3 l; a tail-side (mirrored) base pivots at its front
+    // end: c = l/2 + 0.7 l. W = 2 mg.
+    let link = LinkParams {
+        com_from_rear_m: 0.3 * 0.14,
+        ..reference_link()
+    };
+    let (mg, l) = (link.mass_kg * GRAVITY_M_S2, link.length_m);
+    let a = 45f64.to_radians();
+    for (mirrored, c) in [(false, 0.8 * l), (true, 1.2 * l)] {
+        let r = at_rest(Mechanism::M1, &[a, -a, -a], 2, mirrored, link);
+        let m = r.stability.unwrap();
+        assert!((m.base.weight_moment_nm() - 2.0 * mg * c).abs() < 1e-15);
+        assert!((m.base.com_from_near_end_m - c).abs() < 1e-15);
+    }
+}
+
+#[test]
+fn a_base_at_the_edge_of_tipping_has_zero_margin_and_needs_the_reserve() {
+    // Two links whose centre of mass sits x ahead of the rear joint hold
+    // 2 mg (l/2 + x) against τ_1 = mgl (1 + 2 cos α): the edge is
+    // x = l cos α. Feasibility asks for the 10 % reserve on top, so the
+    // base passes only once 0.9 · 2 mg (l/2 + x) ≥ τ_1.
+    let base = reference_link();
+    let (mg, l) = (base.mass_kg * GRAVITY_M_S2, base.length_m);
+    let a = 45f64.to_radians();
+    let tau1 = mg * l * (1.0 + 2.0 * a.cos());
+    let tips = |x: f64| {
+        let link = LinkParams {
+            com_from_rear_m: x,
+            ..base
+        };
+        let r = at_rest(Mechanism::M1, &[a, -a, -a], 2, false, link);
+        let margin = r.stability.as_ref().unwrap().min_tip_far_end_nm().unwrap();
+        let flagged = r
+            .violations
+            .iter()
+            .any(|v| v.constraint == ConstraintKind::BaseTipFarEnd);
+        (margin, flagged)
+    };
+    let (edge, flagged) = tips(l * a.cos());
+    assert!(edge.abs() < 1e-12, "margin at the edge {edge}");
+    assert!(flagged, "zero margin leaves no reserve");
+    let holds = tau1 / (0.9 * 2.0 * mg) - 0.5 * l;
+    assert!(tips(holds * 1.001).1 == false && tips(holds * 0.999).1);
+}
+
+#[test]
+fn a_stable_gait_exists_where_the_reference_cycle_tips() {
+    // The reference six-link cycle cannot keep its base down (step 3
+    // stands on one link); eleven links at 30° with a 60° joint range can.
+    let reference = optimise_gait(
+        &GaitParams::reference(),
+        &[],
+        Step1Choice::Closed,
+        &OptimiseOptions::default(),
+    )
+    .unwrap();
+    assert!(!reference.feasible);
+    let step3 = &reference.steps[2].result;
+    assert!(step3
+        .violations
+        .iter()
+        .any(|v| v.constraint == ConstraintKind::BaseTipFarEnd));
+    let stable = GaitParams {
+        link_count: 11,
+        gait_angle_rad: 30f64.to_radians(),
+        joint_range_rad: 60f64.to_radians(),
+        ..GaitParams::reference()
+    };
+    let g = optimise_gait(
+        &stable,
+        &[],
+        Step1Choice::Closed,
+        &OptimiseOptions::default(),
+    )
+    .unwrap();
+    assert!(
+        g.feasible,
+        "{:?}",
+        g.steps
+            .iter()
+            .map(|s| &s.result.violations)
+            .collect::<Vec<_>>()
+    );
+}
+
+#[test]
+fn the_searches_find_the_boundary_of_stability() {
+    let opts = OptimiseOptions::default();
+    let at30 = GaitParams {
+        gait_angle_rad: 30f64.to_radians(),
+        joint_range_rad: 60f64.to_radians(),
+        ..GaitParams::reference()
+    };
+    let n = smallest_stable_links(&at30, Step1Choice::Closed, &opts)
+        .unwrap()
+        .expect("a stable count at 30°");
+    let feasible = |p: GaitParams| {
+        optimise_gait(&p, &[], Step1Choice::Closed, &opts)
+            .unwrap()
+            .feasible
+    };
+    assert!(
+        feasible(GaitParams {
+            link_count: n,
+            ..at30
+        }),
+        "N {n}"
+    );
+    assert!(
+        !feasible(GaitParams {
+            link_count: n - 1,
+            ..at30
+        }),
+        "N {}",
+        n - 1
+    );
+    let on_n = GaitParams {
+        link_count: n,
+        ..at30
+    };
+    let alpha = largest_stable_angle(&on_n, Step1Choice::Closed, &opts)
+        .unwrap()
+        .expect("a stable angle");
+    assert!(
+        alpha >= 30f64.to_radians() - 1e-12,
+        "{}",
+        alpha.to_degrees()
+    );
+    assert!(feasible(GaitParams {
+        gait_angle_rad: alpha,
+        ..on_n
+    }));
+    assert!(!feasible(GaitParams {
+        gait_angle_rad: alpha + 2.0 * stability::ANGLE_RESOLUTION_RAD,
+        ..on_n
+    }));
+    // Six links never hold: no angle is stable.
+    assert_eq!(
+        largest_stable_angle(&GaitParams::reference(), Step1Choice::Closed, &opts).unwrap(),
+        None
+    );
 }

@@ -21,6 +21,8 @@ pub fn gait_for(out: &BuildOutput) -> GaitResult {
             mass_kg: link.mass_kg,
             length_m: link.length_m,
             izz_kg_m2: link.izz_kg_m2,
+            // The link frame sits at the rear pitch axis (issue 7's base margins).
+            com_from_rear_m: link.com_m[0],
         },
         link_count: out.design.modules as usize + 1,
         gait_angle_rad: 45f64.to_radians(),

@@ -85,7 +85,8 @@ class SimOptions:
     timestep_s: float = 2e-4
     radius_frac: float = 0.02
     contact_timeconst_s: float = 2e-3
-    noslip_iterations: int = 20
+    noslip_iterations: int = 5
+    impratio: float = 10.0
     kp_per_mgl: float = 1000.0
     damping_ratio: float = 1.0
     settle_s: float = 0.2
@@ -219,11 +220,16 @@ def model_xml(link: Link, links: int, opts: SimOptions) -> str:
         )
 
     welds = "".join(f'<weld name="weld{i}" body1="world" body2="link{i}" active="false"/>' for i in range(1, links + 1))
-    motors = "".join(f'<motor name="m{g}" joint="j{g}"/>' for g in range(1, links))
+    kp, kv = pd_gains(link, opts)
+    # One position servo per joint (kp, with its damping kv integrated
+    # implicitly) and one torque motor carrying the rate feed-forward kv
+    # theta_dot_ref, so the law is kp (ref - q) + kv (ref_dot - q_dot).
+    motors = "".join(f'<position name="p{g}" joint="j{g}" kp="{kp}" kv="{kv}"/>' for g in range(1, links))
+    motors += "".join(f'<motor name="v{g}" joint="j{g}"/>' for g in range(1, links))
     return (
         '<mujoco model="planar_chain">'
         f'<option timestep="{opts.timestep_s}" gravity="0 0 {-GRAVITY_M_S2}" cone="elliptic" '
-        f'integrator="Euler" noslip_iterations="{opts.noslip_iterations}"/>'
+        f'integrator="implicitfast" noslip_iterations="{opts.noslip_iterations}" impratio="{opts.impratio}"/>'
         "<worldbody>"
         f'<geom name="floor" type="plane" size="10 1 0.1" contype="0" conaffinity="1" condim="3" '
         f'friction="{friction}" solref="{solref}"/>'
@@ -319,27 +325,31 @@ def track_step(
     move; and the driven joints' torques and tracking error.
     """
     kp, kd = gains
+    joints = len(hold)
     dt = model.opt.timestep
     steps = int(round(duration_s / dt))
-    t = (np.arange(steps) + 1) * dt
+    t = np.arange(steps) * dt
     target = np.tile(hold, (steps, 1))
     target_rate = np.zeros_like(target)
     for row, g in enumerate(driven):
-        target[:, g], target_rate[:, g] = hermite(t - dt, ref_time_s, ref_theta[row], ref_theta_dot[row])
-    mask = np.ones(len(hold))
-    mask[passive] = 0.0
-    kp_m, kd_m = kp * mask, kd * mask
+        target[:, g], target_rate[:, g] = hermite(t, ref_time_s, ref_theta[row], ref_theta_dot[row])
+    # Passive joints: servo and feed-forward off for this step.
+    on = np.ones(joints)
+    on[passive] = 0.0
+    model.actuator_gainprm[:joints, 0] = kp * on
+    model.actuator_biasprm[:joints, 1] = -kp * on
+    model.actuator_biasprm[:joints, 2] = -kd * on
+    ctrl = np.hstack([target, kd * target_rate * on])
     watch = np.asarray(watch_links, dtype=int)
     if len(watch):
         start_f, start_r = chain.link_ends(data, watch)
     lift = slip = err = 0.0
     tau_sq = np.zeros(len(driven))
     for k in range(steps):
-        q, qd = chain.joint_angles(data), chain.joint_rates(data)
-        tau = kp_m * (target[k] - q) + kd_m * (target_rate[k] - qd)
-        data.ctrl[:] = tau
-        tau_sq += tau[driven] ** 2
+        data.ctrl[:] = ctrl[k]
         mujoco.mj_step(model, data)
+        force = data.actuator_force
+        tau_sq += (force[driven] + force[np.asarray(driven, dtype=int) + joints]) ** 2
         if k % record_every == 0 or k == steps - 1:
             if len(watch):
                 f, r = chain.link_ends(data, watch)
