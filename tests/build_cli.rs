@@ -274,7 +274,10 @@ fn a_bigger_servo_makes_a_bigger_module() {
         serde_json::from_slice::<Value>(&out.stdout).unwrap()["summary"].clone()
     };
     let (small, big) = (run("hs55"), run("mid-servo"));
-    for key in ["width_over_rods_m", "link_length_m", "module_mass_kg"] {
+    // Servos stand upright: a longer, taller servo makes a longer, heavier
+    // module; the width follows the widest component and the horn arms (a
+    // servo with more travel needs shorter arms), so it is not compared.
+    for key in ["link_length_m", "module_mass_kg"] {
         assert!(
             big[key].as_f64().unwrap() > small[key].as_f64().unwrap(),
             "{key}: {big} vs {small}"

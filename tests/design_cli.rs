@@ -146,14 +146,14 @@ fn servo_too_big_for_any_layout_exits_2() {
 [[servo]]
 name = "giant"
 model = "quarter-scale servo"
-body_mm = [40.0, 20.0, 60.0]
+body_mm = [40.0, 60.0, 20.0]
 mass_g = 60.0
 ear_span_mm = 54.0
 ear_thickness_mm = 2.5
-ear_underside_z_mm = 40.0
+ear_underside_z_mm = 12.0
 mount_hole_diameter_mm = 4.0
 shaft_from_near_end_mm = 10.0
-shaft_top_z_mm = 66.0
+shaft_top_z_mm = 26.0
 horn_radius_mm = 12.0
 travel_deg = 45.0
 stall_current_a = 2.0
@@ -208,16 +208,23 @@ fn walls_too_thick_for_the_width_limit_name_the_wall_not_the_servo() {
         &["--clearance", "4.5", "--wall", "12"],
         &["wall_mm = 12", "max_width_mm = 60"],
     );
-    // Raising the limit lets the same design through.
+    // Thick walls also lengthen the yaw lever past a horn crank (wall 6 mm
+    // and up on the HS-55), so the limit case is a thinner wall: too wide
+    // for 40 mm, and through once the limit allows its 41.2 mm.
+    assert_rejected(
+        &dir,
+        &["--clearance", "5", "--wall", "4.6", "--max-width", "40"],
+        &["wall_mm = 4.6", "max_width_mm = 40"],
+    );
     let out = dir.join("allowed").display().to_string();
     let o = modgen(&[
         "build",
         "--clearance",
-        "4.5",
+        "5",
         "--wall",
-        "12",
+        "4.6",
         "--max-width",
-        "80",
+        "45",
         "--out",
         &out,
     ]);

@@ -31,7 +31,22 @@ proptest! {
             joint_range_deg: Some(range),
             ..DesignInput::default()
         };
-        let design = resolve(&input, &load_builtin().unwrap()).unwrap();
+        // A wide joint range or a thick wall can need a horn arm longer
+        // than a crank allows or a module wider than the limit: resolve
+        // refuses it by name, and proptest
+        // draws another case (it fails if too many are refused).
+        let design = match resolve(&input, &load_builtin().unwrap()) {
+            Ok(d) => d,
+            Err(e) => {
+                let m = e.to_string();
+                prop_assert!(
+                    m.contains("horn crank allowed") || m.contains("max_width_mm"),
+                    "{m}"
+                );
+                prop_assume!(false);
+                unreachable!()
+            }
+        };
         let parts = build_module(&design).unwrap();
         for p in parts.parts() {
             let r = check_solid(p.kind.file_stem(), &p.mesh);
@@ -42,8 +57,17 @@ proptest! {
             prop_assert!(r.is_ok(), "{:?}", r);
         }
         // The module grows with the wall: the body is wider than the
-        // widest component plus two walls and two clearances.
-        let widest = design.servo.body_mm[2].max(design.battery.body_mm[1]);
+        // widest component across the body plus two walls and two
+        // clearances. Servos stand upright, so a servo's case width (its
+        // body's y) is what it takes across the body.
+        let widest = [
+            design.servo.body_mm[1],
+            design.battery.body_mm[1],
+            design.board.body_mm[1],
+            design.switch.body_mm[0],
+        ]
+        .into_iter()
+        .fold(0.0, f64::max);
         prop_assert!(parts.layout.body_width_mm >= widest + 2.0 * (clearance + design.wall_mm) - 1e-9);
     }
 }

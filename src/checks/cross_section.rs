@@ -12,15 +12,13 @@
 //! most [`MAX_SLAB_MM`] so crossings inside a slab cost at most a sliver.
 
 use super::{Bound, CheckError, CheckOptions, CheckResult};
-use crate::geometry::{cylinder_between, extrude_convex, Axis, GeometryError, Mesh};
+use crate::geometry::{cylinder_between, Axis, GeometryError, Mesh};
 use crate::parts::ModuleParts;
-use nalgebra::{Isometry3, Point3, Rotation3, Translation3, UnitQuaternion, Vector3};
 use serde::Serialize;
 
 /// Widest slab, mm, before it is split.
 const MAX_SLAB_MM: f64 = 0.25;
 /// Facets of the rod envelopes (projection only).
-const ROD_FACETS: usize = 24;
 
 /// A silhouette's area and extent on the y-z plane.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -150,38 +148,20 @@ fn union_length(iv: &mut [(f64, f64)]) -> f64 {
 }
 
 /// A closed prism of radius `r` between two points (for projection).
-fn rod_mesh(a: Point3<f64>, b: Point3<f64>, r: f64) -> Result<Mesh, GeometryError> {
-    let len = (b - a).norm();
-    let profile: Vec<(f64, f64)> = (0..ROD_FACETS)
-        .map(|i| std::f64::consts::TAU * i as f64 / ROD_FACETS as f64)
-        .map(|t| (r * t.cos(), r * t.sin()))
-        .collect();
-    let local = extrude_convex(Axis::Z, &profile, 0.0, len)?;
-    let dir = (b - a) / len;
-    let rot = Rotation3::rotation_between(&Vector3::z(), &dir)
-        .unwrap_or_else(|| Rotation3::from_axis_angle(&Vector3::x_axis(), std::f64::consts::PI));
-    let iso = Isometry3::from_parts(
-        Translation3::from(a.coords),
-        UnitQuaternion::from_rotation_matrix(&rot),
-    );
-    Ok(local.transformed(&iso))
-}
-
 /// The protrusions outside the casings: component envelopes (switch lever,
 /// servo shafts), push-rods between the ball links at neutral, and the ball
 /// links (a ball seen along x projects as a disc, so a cylinder along x of
-/// the ball radius stands for it exactly in this view). Servo horns are not
-/// in [`ModuleParts`] and are left out; they lie between the side wall and
-/// the ball links.
+/// the ball radius stands for it exactly in this view), and the servo horns.
 fn protrusions(parts: &ModuleParts) -> Result<Vec<Mesh>, GeometryError> {
     let mut out: Vec<Mesh> = parts
         .components
         .iter()
         .map(|c| c.envelope.clone())
         .collect();
+    out.extend(parts.horns.iter().map(|h| h.mesh.clone()));
     for rod in &parts.rods {
         let (h, l) = (rod.horn_point_mm(), rod.lever_point_mm);
-        out.push(rod_mesh(h, l, 0.5 * rod.rod_diameter_mm)?);
+        out.push(rod.solid()?);
         for p in [h, l] {
             let r = rod.ball_radius_mm;
             out.push(cylinder_between(Axis::X, p, r, p.x - r, p.x + r)?);
@@ -282,7 +262,8 @@ pub fn check_cross_section(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::geometry::{cuboid, segments_for_radius, union_all};
+    use crate::geometry::{cuboid, extrude_convex, segments_for_radius, union_all};
+    use nalgebra::Point3;
 
     #[test]
     fn box_section_is_exact() {
@@ -351,7 +332,7 @@ mod tests {
         );
         assert!(r.with_protrusions.area_mm2 > r.body.area_mm2);
         assert!(r.body.area_mm2 < r.body.bounding_box_mm2);
-        assert!((r.with_protrusions.width_mm - p.layout.width_over_rods_mm + 2.0).abs() < 1.0);
+        assert!((r.with_protrusions.width_mm - p.layout.width_over_rods_mm).abs() < 1.0);
         // A limit below the section fails it.
         let tight = CheckOptions {
             max_section_cm2: 5.0,

@@ -548,50 +548,66 @@ mod tests {
 
     #[test]
     fn reference_linkages_report_what_the_layout_gives() {
-        // Numbers pinned from the reference layout. Pitch: the lever stands
-        // straight above the pitch axis, perpendicular to the rod at neutral,
-        // at 0.8 horn radii (servo travel 40° over the 50° sized range), so
-        // the four-bar is near linear: 34.5° of servo for ±45° of joint, the
-        // rod never closer than 43.8° to the lever arm, no toggle. Yaw: the
-        // rod runs 20.7 mm off the yaw axis on an 8.9 mm horn, at a ratio
-        // over 2.3, and toggles near 24.5°.
+        // Numbers pinned from the reference layout. Each lever point sits on
+        // the other joint's axis and each horn points across the body at
+        // neutral, so at neutral both the lever point and the horn's ball
+        // move along x: the ratio is lever arm over horn radius, 0.8 (servo
+        // travel 40 deg over the 50 deg sized range), whatever the rod's 3-D
+        // direction. Pitch: 36.1 deg of servo for +-45 deg of joint, the rod
+        // never closer than 26.3 deg to the lever arm. Yaw: 34.5 deg of
+        // servo, transmission above 52 deg. Neither has a toggle.
         let (d, p) = crate::checks::test_support::reference();
         let opts = CheckOptions::default();
         let pitch = check_linkage(&p.rods[0], 45.0, &opts);
-        assert_eq!(pitch.map.axis, JointAxis::Pitch);
-        let [travel, transmission, toggles] =
-            [&pitch.results[0], &pitch.results[1], &pitch.results[2]];
-        assert!(
-            travel.pass && (travel.value - 34.49).abs() < 0.05,
-            "{travel:?}"
-        );
-        assert_eq!(travel.limit, d.servo.travel_deg);
-        assert!(
-            transmission.pass && (transmission.value - 43.82).abs() < 0.05,
-            "{transmission:?}"
-        );
-        assert!(
-            toggles.pass && pitch.singular_points.is_empty(),
-            "{:?}",
-            pitch.singular_points
-        );
-        // At neutral the rod is horizontal and the horn vertical: the ratio is
-        // the rod height above the pitch axis over the horn radius.
-        let r0 = p.rods[0].lever_point_mm.z / p.rods[0].horn_radius_mm;
-        assert!((pitch.map.ratio(0.0).unwrap() - r0).abs() < 1e-9);
-        assert!((r0 - 0.8).abs() < 1e-9, "ratio {r0}");
-        assert!(
-            pitch.covered_range_deg[0] < -50.0 && pitch.covered_range_deg[1] > 50.0,
-            "{:?}",
-            pitch.covered_range_deg
-        );
         let yaw = check_linkage(&p.rods[1], 45.0, &opts);
-        assert!(!yaw.results[0].pass && yaw.results[0].value.is_nan());
-        assert!(yaw.ratio_range[0] > 2.2, "{:?}", yaw.ratio_range);
-        assert!(yaw
-            .singular_points
-            .iter()
-            .any(|s| s.kind == "toggle" && (s.joint_deg - 24.5).abs() < 0.6));
+        assert_eq!(pitch.map.axis, JointAxis::Pitch);
+        assert_eq!(yaw.map.axis, JointAxis::Yaw);
+        for (r, servo_peak, min_mu) in [(&pitch, 36.13, 26.30), (&yaw, 34.51, 52.66)] {
+            let [travel, transmission, toggles] = [&r.results[0], &r.results[1], &r.results[2]];
+            assert!(
+                travel.pass && (travel.value - servo_peak).abs() < 0.05,
+                "{travel:?}"
+            );
+            assert_eq!(travel.limit, d.servo.travel_deg);
+            assert!(
+                transmission.pass && (transmission.value - min_mu).abs() < 0.05,
+                "{transmission:?}"
+            );
+            assert!(
+                toggles.pass && r.singular_points.is_empty(),
+                "{:?}",
+                r.singular_points
+            );
+            assert!(
+                r.covered_range_deg[0] < -45.0 && r.covered_range_deg[1] > 45.0,
+                "{:?}",
+                r.covered_range_deg
+            );
+        }
+        // The ratio at neutral: lever arm over horn radius, and positive.
+        for (rod, m) in [(&p.rods[0], &pitch.map), (&p.rods[1], &yaw.map)] {
+            let arm = rod.lever_point_mm.coords.norm();
+            let r0 = arm / rod.horn_radius_mm;
+            assert!((m.ratio(0.0).unwrap() - r0).abs() < 1e-9, "{:?}", rod.axis);
+            assert!((r0 - 0.8).abs() < 1e-9, "ratio {r0}");
+        }
+    }
+
+    #[test]
+    fn each_rod_is_decoupled_from_the_other_joint() {
+        // A lever point on the other joint's axis does not move when that
+        // joint turns: the pitch lever (on casing 2) lies on the yaw axis,
+        // the yaw lever (on casing 1) on the pitch axis.
+        let (_, p) = crate::checks::test_support::reference();
+        for rod in &p.rods {
+            let other = match rod.axis {
+                JointAxis::Pitch => JointAxis::Yaw,
+                JointAxis::Yaw => JointAxis::Pitch,
+            };
+            let l = rod.lever_point_mm.coords;
+            let off_axis = l - other.direction() * other.direction().dot(&l);
+            assert!(off_axis.norm() < 1e-9, "{:?}: {l:?}", rod.axis);
+        }
     }
 
     #[test]

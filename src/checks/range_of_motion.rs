@@ -8,6 +8,9 @@
 //! keeps the rod at its length, solved in 3-D for the combined corners. A
 //! rod is a capsule of its diameter between the two ball links, shortened
 //! by the ball radius at each end (the balls are part of the attachments).
+//! Each servo horn turns with its servo to the angle its rod needs, and a
+//! rod whose servo would have to turn past its travel blocks the motion as
+//! a toggle does.
 //!
 //! The sweep steps outward by [`CheckOptions::rom_step_deg`] with parry3d
 //! intersection tests between every pair of bodies whose relative pose
@@ -23,6 +26,13 @@ use crate::parts::{Carrier, JointAxis, ModuleParts, PushRod};
 use nalgebra::{Isometry3, Vector3};
 use parry3d_f64::shape::SharedShape;
 use serde::Serialize;
+
+fn axis_name(a: JointAxis) -> &'static str {
+    match a {
+        JointAxis::Pitch => "pitch",
+        JointAxis::Yaw => "yaw",
+    }
+}
 
 /// The joint range a rod's axis must reach either way, degrees: pitch
 /// drives the gait, so at least the gait angle; yaw the design's range.
@@ -49,6 +59,13 @@ pub enum Contact {
         /// The rod.
         rod: String,
     },
+    /// The servo driving a rod would have to turn past its travel.
+    ServoTravel {
+        /// The rod.
+        rod: String,
+        /// Servo angle the pose needs, degrees.
+        servo_deg: f64,
+    },
 }
 
 impl Contact {
@@ -56,6 +73,9 @@ impl Contact {
         match self {
             Contact::Bodies { a, b } => format!("{a} touches {b}"),
             Contact::RodToggle { rod } => format!("{rod} cannot reach (linkage toggle)"),
+            Contact::ServoTravel { rod, servo_deg } => {
+                format!("{rod} needs {servo_deg:.1} deg of servo, past its travel")
+            }
         }
     }
 }
@@ -157,6 +177,9 @@ pub(crate) fn first_contact(
 struct ModuleScene<'a> {
     shapes: Vec<(String, SharedShape, Option<Carrier>)>,
     rods: Vec<(&'a PushRod, LinkageMap, String)>,
+    /// The horn on each rod's servo (same order as `rods`), when the parts
+    /// have one.
+    horns: Vec<Option<(String, SharedShape)>>,
 }
 
 fn carrier_iso(c: Option<Carrier>, pitch_deg: f64, yaw_deg: f64) -> Isometry3<f64> {
@@ -197,7 +220,26 @@ impl<'a> ModuleScene<'a> {
                 (r, LinkageMap::from_rod(r), name.to_string())
             })
             .collect();
-        Ok(ModuleScene { shapes, rods })
+        let horns = parts
+            .rods
+            .iter()
+            .map(|r| {
+                parts
+                    .horns
+                    .iter()
+                    .find(|h| h.axis == r.axis)
+                    .map(|h| {
+                        let name = format!("horn_{}", axis_name(h.axis));
+                        trimesh_shape(&name, &h.mesh).map(|s| (name, s))
+                    })
+                    .transpose()
+            })
+            .collect::<Result<_, _>>()?;
+        Ok(ModuleScene {
+            shapes,
+            rods,
+            horns,
+        })
     }
 
     /// The bodies at a pose, or the rod that cannot be placed.
@@ -211,7 +253,8 @@ impl<'a> ModuleScene<'a> {
                 iso: carrier_iso(*c, pitch_deg, yaw_deg),
             })
             .collect();
-        for (rod, map, name) in &self.rods {
+        let mut horn_bodies = Vec::new();
+        for ((rod, map, name), horn_shape) in self.rods.iter().zip(&self.horns) {
             let servo = carrier_iso(Some(rod.servo_carrier), pitch_deg, yaw_deg);
             let lever =
                 carrier_iso(Some(rod.lever_carrier), pitch_deg, yaw_deg) * rod.lever_point_mm;
@@ -221,6 +264,15 @@ impl<'a> ModuleScene<'a> {
             let horn = map
                 .horn_point_in_frame(&c, &a, &u, &lever)
                 .ok_or_else(|| Contact::RodToggle { rod: name.clone() })?;
+            // The servo angle this pose needs: the horn's turn about its shaft.
+            let arm = horn - c;
+            let servo_deg = arm.dot(&a.cross(&u)).atan2(arm.dot(&u)).to_degrees();
+            if servo_deg.abs() > rod.servo_travel_deg + 1e-9 {
+                return Err(Contact::ServoTravel {
+                    rod: name.clone(),
+                    servo_deg,
+                });
+            }
             let along = (lever - horn).normalize() * rod.ball_radius_mm;
             out.push(rod_body(
                 name,
@@ -228,7 +280,19 @@ impl<'a> ModuleScene<'a> {
                 lever - along,
                 0.5 * rod.rod_diameter_mm,
             ));
+            if let Some((horn_name, shape)) = horn_shape {
+                // The horn turns with the servo about its shaft axis.
+                let shaft = Isometry3::translation(c.x, c.y, c.z)
+                    * Isometry3::rotation(a * servo_deg.to_radians())
+                    * Isometry3::translation(-c.x, -c.y, -c.z);
+                horn_bodies.push(Body {
+                    name: horn_name.clone(),
+                    shape: shape.clone(),
+                    iso: shaft * servo,
+                });
+            }
         }
+        out.extend(horn_bodies);
         Ok(out)
     }
 
@@ -237,6 +301,7 @@ impl<'a> ModuleScene<'a> {
             .iter()
             .map(|_| false)
             .chain(self.rods.iter().map(|_| true))
+            .chain(self.horns.iter().flatten().map(|_| true))
             .collect()
     }
 
@@ -269,7 +334,10 @@ pub fn check_range_of_motion(
     let scene = ModuleScene::new(parts)?;
     let neutral: Vec<Isometry3<f64>> = match scene.bodies(0.0, 0.0) {
         Ok(b) => b.iter().map(|b| b.iso).collect(),
-        Err(_) => vec![Isometry3::identity(); scene.shapes.len() + scene.rods.len()],
+        Err(_) => vec![
+            Isometry3::identity();
+            scene.shapes.len() + scene.rods.len() + scene.horns.iter().flatten().count()
+        ],
     };
     let req_p = required_range_deg(design, opts, JointAxis::Pitch);
     let req_y = required_range_deg(design, opts, JointAxis::Yaw);

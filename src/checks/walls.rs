@@ -291,6 +291,14 @@ fn interferences(
             .iter()
             .map(|c| (c.name.clone(), &c.envelope)),
     );
+    meshes.extend(parts.horns.iter().map(|h| {
+        let axis = if h.axis == crate::parts::JointAxis::Pitch {
+            "pitch"
+        } else {
+            "yaw"
+        };
+        (format!("horn_{axis}"), &h.mesh)
+    }));
     let mut bodies = Vec::new();
     let mut probes: Vec<Point3<f64>> = Vec::new();
     for (n, m) in &meshes {

@@ -572,10 +572,11 @@ mod tests {
         let mut cat = cat();
         let mut big = cat.servos["hs55"].clone();
         big.name = "giant".into();
-        big.body_mm = [40.0, 20.0, 60.0];
-        big.shaft_top_z_mm = 66.0;
+        // Servos stand upright: the case width sets the module width.
+        big.body_mm = [40.0, 60.0, 20.0];
+        big.shaft_top_z_mm = 26.0;
         big.ear_span_mm = 54.0;
-        big.ear_underside_z_mm = 40.0;
+        big.ear_underside_z_mm = 12.0;
         cat.servos.insert(big.name.clone(), big);
         let e = resolve(
             &DesignInput {

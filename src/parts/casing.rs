@@ -1,9 +1,7 @@
 //! The two casing halves, built like a drawing: body block, then one
 //! feature per line. Dimensions come from the [`Layout`].
 
-use super::layout::{
-    BoxPlan, HolePlan, Layout, ServoPlan, LEVER_BOSS_RADIUS_MM, TAP_DRILL_0_80_MM,
-};
+use super::layout::{BoxPlan, HolePlan, Layout, ServoPlan};
 use super::model::{Feature, FeatureKind, Part, PartKind, PartingDirection};
 use crate::design::ResolvedDesign;
 use crate::geometry::{
@@ -104,12 +102,13 @@ fn body(l: &Layout, x0: f64, x1: f64, d: &ResolvedDesign) -> Result<Mesh, Geomet
 }
 
 /// A yoke lug: a disc of the lug radius around the pin axis, joined to the
-/// body by a bar of the same width. `axis` is the pin axis (Y for casing 1,
+/// body by a bar no wider than the disc (narrow enough that the two halves'
+/// bars pass each other at the combined corners of the range). `axis` is the pin axis (Y for casing 1,
 /// Z for casing 2), `band` the lug's range along it, `reach` the x where the
 /// bar enters the body.
 fn lug(l: &Layout, axis: Axis, band: [f64; 2], reach: f64) -> Result<Mesh, GeometryError> {
-    let r = l.lug_r;
-    let disc = cylinder_between(axis, Point3::origin(), r, band[0], band[1])?;
+    let disc = cylinder_between(axis, Point3::origin(), l.lug_r, band[0], band[1])?;
+    let r = l.lug_bar_half;
     let (lo, hi) = (reach.min(0.0), reach.max(0.0));
     let bar = match axis {
         Axis::Y => cuboid(Point3::new(lo, band[0], -r), Point3::new(hi, band[1], r))?,
@@ -123,57 +122,50 @@ fn lug_bands(l: &Layout) -> [[f64; 2]; 2] {
     [[-b, -a], [a, b]]
 }
 
-/// The boss on a side wall that carries a push-rod's ball stud, and its hole.
-fn lever_boss(l: &Layout, p: [f64; 3]) -> Result<(Mesh, HolePlan), GeometryError> {
-    let side = p[1].signum();
-    let face = side * (l.y_rod.abs() - 3.0);
-    // As deep across as the bracket (and into the side wall): no part of it
-    // is thinner than a wall.
-    let wall = face - side * (l.wall + 0.3);
-    let boss = cylinder_between(
-        Axis::Y,
-        Point3::from(p),
-        LEVER_BOSS_RADIUS_MM,
-        wall.min(face),
-        wall.max(face),
-    )?;
-    let hole = HolePlan {
-        mouth: [p[0], face, p[2]],
-        axis: 1,
-        depth: -side * 5.0,
-        diameter: TAP_DRILL_0_80_MM,
-    };
-    Ok((boss, hole))
-}
-
-/// The arm of casing 1 that carries the pitch lever boss forward from the
-/// body to straight above the pitch axis: a plate in the rod's side, as thick
-/// as a wall across (so the mold can be milled around it) and a little
-/// thinner than the boss up and down (no tangent faces for the boolean).
-fn lever_bracket(l: &Layout, p: [f64; 3]) -> Result<Mesh, GeometryError> {
-    let side = p[1].signum();
-    let face = side * (l.y_rod.abs() - 3.0);
-    let inner = face - side * (l.wall + 0.3);
-    let h = LEVER_BOSS_RADIUS_MM - 0.3;
-    cuboid(
-        Point3::new(-l.d1 - OVERSHOOT_MM, inner.min(face), p[2] - h),
-        Point3::new(p[0], inner.max(face), p[2] + h),
-    )
-}
-
 fn servo_cuts(s: &ServoPlan, l: &Layout) -> Result<Vec<Mesh>, GeometryError> {
-    let mut cuts = vec![block(&pocket(&s.body, l))?, block(&s.shaft_slot)?];
+    let mut cuts = vec![
+        block(&pocket(&s.body, l))?,
+        block(&s.horn_recess)?,
+        block(&s.rod_notch)?,
+    ];
     for ear in &s.ears {
         cuts.push(block(&pocket(ear, l))?);
     }
     Ok(cuts)
 }
 
+/// The molded openings of a servo's pocket: the pocket, the horn recess and
+/// the rod notch, all open to +z.
+fn servo_features(prefix: &str, s: &ServoPlan, l: &Layout) -> Vec<Feature> {
+    vec![
+        feature(
+            &format!("{prefix}_servo_pocket"),
+            FeatureKind::Molded,
+            aabb(&pocket(&s.body, l)),
+            None,
+        ),
+        feature(
+            &format!("{prefix}_horn_recess"),
+            FeatureKind::Molded,
+            aabb(&s.horn_recess),
+            None,
+        ),
+        feature(
+            &format!("{prefix}_rod_notch"),
+            FeatureKind::Molded,
+            aabb(&s.rod_notch),
+            None,
+        ),
+    ]
+}
+
 fn stage1_parting(l: &Layout) -> PartingDirection {
-    // The rods' lever bosses are split by the parting plane through their axis.
+    // The plane through the pitch axis splits casing 1's lugs and yaw
+    // bracket through their middle; casing 2's lugs lie either side of it.
+    let _ = l;
     PartingDirection {
         pull: Vector3::z(),
-        plane_mm: l.z_rod,
+        plane_mm: 0.0,
     }
 }
 
@@ -187,18 +179,17 @@ fn bore_feature(name: &str, axis: Axis, l: &Layout) -> Feature {
     feature(name, FeatureKind::SplitCore, Aabb { min, max }, Some(axis))
 }
 
-/// Casing half 1 (tail side): yaw servo and battery pockets, pitch yoke
-/// lugs with the pin bores, pitch lever boss, male alignment boss.
+/// Casing half 1 (tail side): pitch servo and battery pockets, pitch yoke
+/// lugs with the pin bores, yaw lever bracket, male alignment boss.
 pub(super) fn casing_1(l: &Layout, d: &ResolvedDesign) -> Result<Part, GeometryError> {
     let bands = lug_bands(l);
-    let (lever, lever_hole) = lever_boss(l, l.lever_pitch)?;
     let r_boss = l.boss.0;
     let solid = union_all(&[
         body(l, l.tail_x, -l.d1, d)?,
         lug(l, Axis::Y, bands[0], -l.d1 - OVERSHOOT_MM)?,
         lug(l, Axis::Y, bands[1], -l.d1 - OVERSHOOT_MM)?,
-        lever_bracket(l, l.lever_pitch)?,
-        lever,
+        block(&l.yaw_bracket)?,
+        block(&l.yaw_bracket_pad)?,
         cylinder_between(
             Axis::X,
             Point3::new(0.0, 0.0, l.align_z),
@@ -208,7 +199,7 @@ pub(super) fn casing_1(l: &Layout, d: &ResolvedDesign) -> Result<Part, GeometryE
         )?,
     ])?;
     let e = l.lug_inner + l.lug_t + OVERSHOOT_MM;
-    let mut cuts = servo_cuts(&l.servo_yaw, l)?;
+    let mut cuts = servo_cuts(&l.servo_pitch, l)?;
     cuts.push(block(&pocket(&l.battery, l))?);
     cuts.push(cylinder_between(
         Axis::Y,
@@ -217,19 +208,14 @@ pub(super) fn casing_1(l: &Layout, d: &ResolvedDesign) -> Result<Part, GeometryE
         -e,
         e,
     )?);
-    let holes = named_holes(&l.servo_yaw.holes, &[], lever_hole);
+    let holes = named_holes(&l.servo_pitch.holes, &[], l.yaw_stud);
     for (_, h) in &holes {
         cuts.push(hole(h)?);
     }
     let mesh = difference_all(&solid, &cuts)?;
     let mut features = vec![bore_feature("pitch_pin_bores", Axis::Y, l)];
     features.extend(holes.iter().map(|(name, h)| drilled(name, h)));
-    features.push(feature(
-        "yaw_servo_pocket",
-        FeatureKind::Molded,
-        aabb(&pocket(&l.servo_yaw.body, l)),
-        None,
-    ));
+    features.extend(servo_features("pitch", &l.servo_pitch, l));
     features.push(feature(
         "battery_pocket",
         FeatureKind::Molded,
@@ -244,16 +230,15 @@ pub(super) fn casing_1(l: &Layout, d: &ResolvedDesign) -> Result<Part, GeometryE
     })
 }
 
-/// Casing half 2 (head side): pitch servo, board and switch pockets, yaw
-/// yoke lugs with the pin bores, yaw lever boss, female alignment socket.
+/// Casing half 2 (head side): yaw servo, board and switch pockets, yaw
+/// yoke lugs with the pin bores, pitch lever bracket, female alignment socket.
 pub(super) fn casing_2(l: &Layout, d: &ResolvedDesign) -> Result<Part, GeometryError> {
     let bands = lug_bands(l);
-    let (lever, lever_hole) = lever_boss(l, l.lever_yaw)?;
     let solid = union_all(&[
         body(l, l.d2, l.head_x, d)?,
         lug(l, Axis::Z, bands[0], l.d2 + OVERSHOOT_MM)?,
         lug(l, Axis::Z, bands[1], l.d2 + OVERSHOOT_MM)?,
-        lever,
+        block(&l.pitch_bracket)?,
     ])?;
     let e = l.lug_inner + l.lug_t + OVERSHOOT_MM;
     let (r_socket, depth) = l.socket;
@@ -264,7 +249,7 @@ pub(super) fn casing_2(l: &Layout, d: &ResolvedDesign) -> Result<Part, GeometryE
         l.head_x - depth,
         l.head_x + OVERSHOOT_MM,
     )?;
-    let mut cuts = servo_cuts(&l.servo_pitch, l)?;
+    let mut cuts = servo_cuts(&l.servo_yaw, l)?;
     cuts.push(block(&pocket(&l.board, l))?);
     cuts.push(block(&pocket(&l.switch, l))?);
     cuts.push(cylinder_between(
@@ -275,7 +260,7 @@ pub(super) fn casing_2(l: &Layout, d: &ResolvedDesign) -> Result<Part, GeometryE
         e,
     )?);
     cuts.push(socket);
-    let holes = named_holes(&l.servo_pitch.holes, &l.board_holes, lever_hole);
+    let holes = named_holes(&l.servo_yaw.holes, &l.board_holes, l.pitch_stud);
     for (_, h) in &holes {
         cuts.push(hole(h)?);
     }
@@ -307,12 +292,7 @@ pub(super) fn casing_2(l: &Layout, d: &ResolvedDesign) -> Result<Part, GeometryE
         Some(Axis::X),
     ));
     features.extend(holes.iter().map(|(name, h)| drilled(name, h)));
-    features.push(feature(
-        "pitch_servo_pocket",
-        FeatureKind::Molded,
-        aabb(&pocket(&l.servo_pitch.body, l)),
-        None,
-    ));
+    features.extend(servo_features("yaw", &l.servo_yaw, l));
     features.push(feature(
         "board_pocket",
         FeatureKind::Molded,

@@ -1,10 +1,15 @@
 //! Purchased components placed in their pockets, and the push-rods.
 
 use super::casing::block;
-use super::layout::{BoxPlan, Layout, ServoPlan, BALL_RADIUS_MM, ROD_DIAMETER_MM};
-use super::model::{Carrier, ComponentKind, JointAxis, ModuleLayout, PlacedComponent, PushRod};
+use super::layout::{
+    BoxPlan, Layout, ServoPlan, BALL_RADIUS_MM, HORN_THICKNESS_MM, HORN_WIDTH_MM, HUB_RADIUS_MM,
+    ROD_DIAMETER_MM,
+};
+use super::model::{
+    Carrier, ComponentKind, Horn, JointAxis, ModuleLayout, PlacedComponent, PushRod,
+};
 use crate::design::ResolvedDesign;
-use crate::geometry::{cylinder_between, union_all, Aabb, Axis, GeometryError, Mesh};
+use crate::geometry::{cuboid, cylinder_between, union_all, Aabb, Axis, GeometryError, Mesh};
 use nalgebra::{Point3, Vector3};
 
 /// Output spline radius used for the shaft envelope, mm (micro servos have a
@@ -18,20 +23,13 @@ fn aabb(b: &BoxPlan) -> Aabb {
     }
 }
 
-fn servo_envelope(s: &ServoPlan, d: &ResolvedDesign) -> Result<Mesh, GeometryError> {
-    let y_top = if s.side > 0.0 {
-        s.body.y[1]
-    } else {
-        s.body.y[0]
-    };
-    let protrusion = d.servo.shaft_top_z_mm - d.servo.body_mm[2];
-    let y_tip = y_top + s.side * protrusion;
+fn servo_envelope(s: &ServoPlan) -> Result<Mesh, GeometryError> {
     let shaft = cylinder_between(
-        Axis::Y,
-        Point3::new(s.shaft[0], 0.0, s.shaft[2]),
+        Axis::Z,
+        Point3::from(s.shaft),
         SPLINE_RADIUS_MM,
-        y_top.min(y_tip) - 0.5,
-        y_top.max(y_tip),
+        s.body.z[1] - 0.5,
+        s.spline_top,
     )?;
     union_all(&[
         block(&s.body)?,
@@ -39,6 +37,53 @@ fn servo_envelope(s: &ServoPlan, d: &ResolvedDesign) -> Result<Mesh, GeometryErr
         block(&s.ears[1])?,
         shaft,
     ])
+}
+
+/// Gap between the spline top and the horn solid in the check model, mm:
+/// the horn sits on the spline; the gap keeps the two solids from sharing
+/// a face.
+const HORN_SEAT_GAP_MM: f64 = 0.1;
+
+/// The horn on a servo: a hub over the spline and an arm out to the ball
+/// link, pointing across the body (±y) at neutral.
+fn horn_solid(s: &ServoPlan) -> Result<Mesh, GeometryError> {
+    let z0 = s.spline_top + HORN_SEAT_GAP_MM;
+    let z1 = z0 + HORN_THICKNESS_MM;
+    let hub = cylinder_between(Axis::Z, Point3::from(s.shaft), HUB_RADIUS_MM, z0, z1)?;
+    let tip = s.shaft[1] + s.horn_dir * (s.horn_r + 0.5 * HORN_WIDTH_MM);
+    let (y0, y1) = (s.shaft[1].min(tip), s.shaft[1].max(tip));
+    let half = 0.5 * HORN_WIDTH_MM;
+    let arm = cuboid(
+        Point3::new(s.shaft[0] - half, y0, z0),
+        Point3::new(s.shaft[0] + half, y1, z1),
+    )?;
+    union_all(&[hub, arm])
+}
+
+/// The two horns (pitch, yaw).
+pub(super) fn horns(l: &Layout, _d: &ResolvedDesign) -> Result<Vec<Horn>, GeometryError> {
+    [
+        (
+            JointAxis::Pitch,
+            "servo_pitch",
+            Carrier::Casing1,
+            &l.servo_pitch,
+        ),
+        (JointAxis::Yaw, "servo_yaw", Carrier::Casing2, &l.servo_yaw),
+    ]
+    .into_iter()
+    .map(|(axis, servo, carrier, s)| {
+        Ok(Horn {
+            axis,
+            servo: servo.to_string(),
+            carrier,
+            mesh: horn_solid(s)?,
+            shaft_center_mm: Point3::from(s.shaft),
+            shaft_axis: -Vector3::z(),
+            radius_mm: s.horn_r,
+        })
+    })
+    .collect()
 }
 
 fn component(
@@ -75,12 +120,12 @@ pub(super) fn place(l: &Layout, d: &ResolvedDesign) -> Result<Vec<PlacedComponen
     )?;
     Ok(vec![
         component(
-            "servo_yaw",
+            "servo_pitch",
             &d.servo.name,
             ComponentKind::Servo,
             Carrier::Casing1,
-            servo_envelope(&l.servo_yaw, d)?,
-            &l.servo_yaw.body,
+            servo_envelope(&l.servo_pitch)?,
+            &l.servo_pitch.body,
             l,
             d.servo.mass_g,
         ),
@@ -95,12 +140,12 @@ pub(super) fn place(l: &Layout, d: &ResolvedDesign) -> Result<Vec<PlacedComponen
             d.battery.mass_g,
         ),
         component(
-            "servo_pitch",
+            "servo_yaw",
             &d.servo.name,
             ComponentKind::Servo,
             Carrier::Casing2,
-            servo_envelope(&l.servo_pitch, d)?,
-            &l.servo_pitch.body,
+            servo_envelope(&l.servo_yaw)?,
+            &l.servo_yaw.body,
             l,
             d.servo.mass_g,
         ),
@@ -134,20 +179,22 @@ fn rod(
     s: &ServoPlan,
     lever: [f64; 3],
     lever_carrier: Carrier,
-    l: &Layout,
     d: &ResolvedDesign,
 ) -> PushRod {
     let shaft = Point3::from(s.shaft);
-    let horn = shaft + Vector3::z() * l.horn_r;
+    let dir = Vector3::y() * s.horn_dir;
+    let horn = shaft + dir * s.horn_r;
     let lever = Point3::from(lever);
     PushRod {
         axis,
         servo: servo.to_string(),
         servo_carrier: carrier,
         shaft_center_mm: shaft,
-        shaft_axis: Vector3::y() * s.side,
-        horn_radius_mm: l.horn_r,
-        horn_neutral_dir: Vector3::z(),
+        // The servo angle counts clockwise seen from above, so that a
+        // positive joint angle takes a positive servo angle on both rods.
+        shaft_axis: -Vector3::z(),
+        horn_radius_mm: s.horn_r,
+        horn_neutral_dir: dir,
         lever_point_mm: lever,
         lever_carrier,
         rod_length_mm: (horn - lever).norm(),
@@ -157,28 +204,26 @@ fn rod(
     }
 }
 
-/// The pitch rod (servo on casing 2, lever on casing 1) and the yaw rod
-/// (servo on casing 1, lever on casing 2).
+/// The pitch rod (servo on casing 1, lever on casing 2 on the yaw axis) and
+/// the yaw rod (servo on casing 2, lever on casing 1 on the pitch axis).
 pub(super) fn push_rods(l: &Layout, d: &ResolvedDesign) -> Vec<PushRod> {
     vec![
         rod(
             JointAxis::Pitch,
             "servo_pitch",
-            Carrier::Casing2,
+            Carrier::Casing1,
             &l.servo_pitch,
             l.lever_pitch,
-            Carrier::Casing1,
-            l,
+            Carrier::Casing2,
             d,
         ),
         rod(
             JointAxis::Yaw,
             "servo_yaw",
-            Carrier::Casing1,
+            Carrier::Casing2,
             &l.servo_yaw,
             l.lever_yaw,
-            Carrier::Casing2,
-            l,
+            Carrier::Casing1,
             d,
         ),
     ]
@@ -193,6 +238,7 @@ pub(super) fn summary(l: &Layout) -> ModuleLayout {
         body_width_mm: l.width,
         body_z_mm: l.z,
         width_over_rods_mm: l.width_over_rods(),
+        y_extent_mm: l.y_extent(),
         cross_half_size_mm: l.cross_half,
         pin_radius_mm: l.pin_r,
         bore_radius_mm: l.bore_r,

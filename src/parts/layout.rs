@@ -3,35 +3,43 @@
 //! `casing.rs` and `cross.rs`).
 //!
 //! Arrangement (module frame, mm; see `model.rs`):
-//! - Servos lie on their side: case length along x (the mounting ears
-//!   overhang along x into slots with casing material behind them for the
-//!   screws), case width along z, output shaft along ±y through the side
-//!   wall, so each horn turns in an x-z plane just outside the wall. Casing 2
-//!   carries the pitch servo (shaft +y), casing 1 the yaw servo (shaft -y):
-//!   one servo each side of the joint, shaft at the end nearer the joint.
+//! - Each servo drives the joint next to it with its lever point on the
+//!   *other* joint's axis, so each linkage sees one joint only. The pitch
+//!   servo (casing 1) pushes a lever point on casing 2 straight above the
+//!   joint centre, on the yaw axis: turning the yaw joint does not move it.
+//!   The yaw servo (casing 2) pushes a lever point on casing 1 on the pitch
+//!   axis, outboard of casing 1's +y lug: turning the pitch joint does not
+//!   move it. (A rod from one casing to the other anywhere else is coupled
+//!   to both joints.)
+//! - Both servos stand upright (case length along x, the mounting ears
+//!   overhanging along x, output shaft up along z), so each horn turns in a
+//!   horizontal plane at the top of its pocket, in a recess open to the top.
+//!   At neutral each horn points across the body (pitch horn to -y, yaw horn
+//!   to +y): its ball link moves along x, as the lever point does.
+//! - The lever arm is as short as the lugs allow (lug face, a gap, the ball);
+//!   the horn arm is that over the drive ratio travel / (range + margin), so
+//!   the servo's travel covers the sized range.
 //! - Casing 1 also carries the battery standing on edge; casing 2 the board
 //!   standing on edge with the switch above it, lever up out of the top.
-//!   Pockets run in a row along x, separated by walls of the wall thickness.
-//! - Horns point up at neutral and each rod runs along x at height `z_rod`,
-//!   so the pitch four-bar has lever arm `z_rod` about the pitch axis; the
-//!   horn radius times the ratio target sets `z_rod`.
-//! - Every pocket opens to +z (the stage-1 pull direction).
+//!   Pockets run in a row along x, separated by walls of the wall thickness;
+//!   each servo stands against the side away from its rod.
+//! - Every pocket, recess and rod notch opens to +z (the stage-1 pull).
 
 use crate::design::{DesignError, ResolvedDesign};
 
-/// Horn-to-wall gap, mm, so the horn clears the casing side.
-const HORN_GAP_MM: f64 = 0.5;
 /// Horn arm thickness, mm (typical micro-servo horn) [estimate].
 pub const HORN_THICKNESS_MM: f64 = 1.5;
-/// Ball-link centre outboard of the horn face, mm (3/16 in ball on a
+/// Ball-link centre below the horn's underside, mm (3/16 in ball on a
 /// screw through the horn) [estimate].
 const BALL_OFFSET_MM: f64 = 3.0;
 /// Ball-link ball radius, mm (3/16 in ball, shared/reference/components.md).
 pub const BALL_RADIUS_MM: f64 = 2.38;
 /// Push-rod diameter, mm (M1.6 threaded rod, in the M1.3-M2 range).
 pub const ROD_DIAMETER_MM: f64 = 1.6;
-/// Horn hub radius, mm: the slot in the side wall that the hub sits in.
-const HUB_RADIUS_MM: f64 = 3.5;
+/// Horn hub radius, mm.
+pub const HUB_RADIUS_MM: f64 = 3.5;
+/// Horn arm width, mm.
+pub const HORN_WIDTH_MM: f64 = 4.0;
 /// 0-80 tap drill (3/64 in), mm: mounting holes the screws thread into.
 pub const TAP_DRILL_0_80_MM: f64 = 1.191;
 /// Depth of a drilled mounting hole below the ear or board face, mm.
@@ -40,10 +48,24 @@ const MOUNT_HOLE_DEPTH_MM: f64 = 6.0;
 const BOSS_RADIUS_MM: f64 = 4.0;
 const BOSS_LENGTH_MM: f64 = 4.0;
 const SOCKET_CLEARANCE_MM: f64 = 0.2;
-/// Extra joint range, degrees, the yoke is sized for beyond the required range.
+/// Extra joint range, degrees, the yoke and linkages are sized for beyond
+/// the required range.
 const RANGE_MARGIN_DEG: f64 = 5.0;
-/// Radius of the boss that carries a lever point's ball stud, mm.
-pub const LEVER_BOSS_RADIUS_MM: f64 = 2.6;
+/// Half size of the bracket that carries a lever point's ball stud, mm
+/// (the 1.19 mm tap drill with 1.4 mm of material each side).
+pub const LEVER_BOSS_RADIUS_MM: f64 = 2.0;
+/// Depth of material a lever's ball stud threads into, mm [estimate].
+const STUD_BLOCK_MM: f64 = 3.0;
+/// Extra angle, degrees, the combined (pitch and yaw together) corners are
+/// cleared for beyond the required range.
+const CORNER_MARGIN_DEG: f64 = 1.5;
+/// Gap between a lever ball and the lug or bracket face next to it, mm.
+const LEVER_GAP_MM: f64 = 0.5;
+/// Longest horn arm allowed, mm. A micro servo's own long arm reaches
+/// 14-15 mm to its outer hole (shared/reference/components.md); beyond that
+/// the horn is a crank screwed to the round horn, which stiffness and the
+/// spline's torque limit keep short [estimate].
+pub const MAX_HORN_RADIUS_MM: f64 = 25.0;
 
 /// An axis-aligned box given by its ranges, mm.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -88,20 +110,26 @@ pub struct HolePlan {
     pub diameter: f64,
 }
 
-/// A servo lying in its pocket.
+/// A servo standing upright in its pocket, with its horn and rod clearances.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ServoPlan {
     /// Case body.
     pub body: BoxPlan,
     /// The two ears.
     pub ears: [BoxPlan; 2],
-    /// Shaft centre at the horn plane.
+    /// Centre of the circle the horn's ball-link centre turns on.
     pub shaft: [f64; 3],
-    /// +1 when the shaft points +y, -1 for -y.
-    pub side: f64,
-    /// Slot in the side wall for the shaft and horn hub.
-    pub shaft_slot: BoxPlan,
-    /// Mounting holes, one per ear.
+    /// Top of the output spline (the horn's underside), mm.
+    pub spline_top: f64,
+    /// Horn direction at neutral along y: +1 or -1.
+    pub horn_dir: f64,
+    /// Horn radius (shaft to ball-link centre), mm.
+    pub horn_r: f64,
+    /// Recess at the top of the casing the horn and its ball turn in.
+    pub horn_recess: BoxPlan,
+    /// Notch the rod passes through, open to the top and the side.
+    pub rod_notch: BoxPlan,
+    /// Mounting holes, one per ear (vertical, drilled from the ear slot).
     pub holes: [HolePlan; 2],
 }
 
@@ -124,6 +152,8 @@ pub struct Layout {
     pub lug_inner: f64,
     /// Lug thickness.
     pub lug_t: f64,
+    /// Half width of the bar joining a lug's disc to its body.
+    pub lug_bar_half: f64,
     /// Joint centre to casing 1's body (x = -d1).
     pub d1: f64,
     /// Joint centre to casing 2's body (x = +d2).
@@ -134,20 +164,18 @@ pub struct Layout {
     pub width: f64,
     /// Body bottom and top.
     pub z: [f64; 2],
-    /// Casing 1 tail face x and casing 2 head face x.
+    /// Casing 1 tail face x.
     pub tail_x: f64,
     /// Head face x.
     pub head_x: f64,
-    /// Rod height above the pitch axis.
-    pub z_rod: f64,
-    /// Horn plane / rod plane distance from the centre plane (|y|).
-    pub y_rod: f64,
-    /// Horn radius.
-    pub horn_r: f64,
-    /// Yaw servo (casing 1) and pitch servo (casing 2).
-    pub servo_yaw: ServoPlan,
-    /// Pitch servo.
+    /// Pitch lever arm: pitch axis to the pitch lever ball centre.
+    pub lever_arm_pitch: f64,
+    /// Yaw lever arm: yaw axis to the yaw lever ball centre.
+    pub lever_arm_yaw: f64,
+    /// Pitch servo (casing 1).
     pub servo_pitch: ServoPlan,
+    /// Yaw servo (casing 2).
+    pub servo_yaw: ServoPlan,
     /// Battery body (casing 1).
     pub battery: BoxPlan,
     /// Board body (casing 2).
@@ -158,16 +186,32 @@ pub struct Layout {
     pub switch: BoxPlan,
     /// Switch lever length and radius.
     pub lever: (f64, f64),
-    /// Pitch lever point on casing 1 and yaw lever point on casing 2.
+    /// Pitch lever point, on casing 2 above the joint centre (yaw axis).
     pub lever_pitch: [f64; 3],
-    /// Yaw lever point.
+    /// Yaw lever point, on casing 1 on the pitch axis.
     pub lever_yaw: [f64; 3],
+    /// Casing 2's bracket carrying the pitch lever's ball stud beside the
+    /// ball, from the body over the upper lug to just behind the joint centre.
+    pub pitch_bracket: BoxPlan,
+    /// Its stud hole (through, along y).
+    pub pitch_stud: HolePlan,
+    /// z range of casing 1's bracket under the yaw lever's ball.
+    pub yaw_post_z: [f64; 2],
+    /// Casing 1's bracket from its end face to just past the pitch axis,
+    /// carrying the yaw lever's ball stud (vertical) under the ball.
+    pub yaw_bracket: BoxPlan,
+    /// The pad joining the yaw bracket to casing 1's side.
+    pub yaw_bracket_pad: BoxPlan,
+    /// Its stud hole (blind, down along z).
+    pub yaw_stud: HolePlan,
     /// Boss radius, length; socket radius, depth.
     pub boss: (f64, f64),
     /// Socket radius and depth.
     pub socket: (f64, f64),
     /// z of the alignment boss and socket axis.
     pub align_z: f64,
+    /// Joint range the linkages and yoke are sized for, degrees.
+    pub sized_range_deg: f64,
 }
 
 /// Smallest distance from the joint centre to a casing body end face so
@@ -184,6 +228,69 @@ fn clear_distance(band: f64, obstacle: f64, gap: f64, max_deg: f64) -> f64 {
         .map(|i| (max_deg * i as f64 / steps as f64).to_radians())
         .map(|th| (obstacle + gap) * th.cos() + (band + gap) * th.sin())
         .fold(obstacle + gap, f64::max)
+}
+
+/// Half width of the bar that joins a lug's disc to its body, mm: narrow
+/// enough that with both joints turned by `max_deg` the two halves' bars
+/// stay `gap` apart. A bar edge at half width w, turned by θ about its own
+/// pin axis, enters the other half's lug band (from `lug_inner` out) only
+/// beyond x' = -lug_inner cotθ + w / sinθ; the other half's bar mirrors it,
+/// so w <= lug_inner cosθ - (gap / 2) sinθ keeps them apart. Never wider than
+/// the disc.
+fn lug_bar_half(lug_inner: f64, lug_r: f64, gap: f64, max_deg: f64) -> f64 {
+    let (s, c) = max_deg.to_radians().sin_cos();
+    (lug_inner * c - 0.5 * gap * s).min(lug_r)
+}
+
+/// Which half a feature belongs to, for [`combined_reach`].
+#[derive(Clone, Copy)]
+enum Half {
+    One,
+    Two,
+}
+
+/// Largest reach of the corners of `b` (a feature of `half`) towards the
+/// other half's end face, over every pose with one joint turned up to
+/// ±`max_deg` or both up to ±`corner_deg` together: the other half's body
+/// must start beyond it. With the cross held still, casing 1 turns by θ
+/// about y and casing 2 by ψ about z.
+fn combined_reach(b: &BoxPlan, half: Half, max_deg: f64, corner_deg: f64) -> f64 {
+    let n = 24;
+    let span = |m: f64| -> Vec<f64> {
+        (-n..=n)
+            .map(|i| (m * i as f64 / n as f64).to_radians())
+            .collect()
+    };
+    let (single, both) = (span(max_deg), span(corner_deg));
+    let poses: Vec<(f64, f64)> = single
+        .iter()
+        .flat_map(|&a| [(a, 0.0), (0.0, a)])
+        .chain(both.iter().flat_map(|&a| both.iter().map(move |&b| (a, b))))
+        .collect();
+    let mut reach = f64::MIN;
+    for &x in &b.x {
+        for &y in &b.y {
+            for &z in &b.z {
+                for &(th, ps) in &poses {
+                    let (st, ct) = th.sin_cos();
+                    let (sp, cp) = ps.sin_cos();
+                    reach = reach.max(match half {
+                        // Turn by θ about y, then into casing 2's frame.
+                        Half::One => {
+                            let (xr, yr) = (x * ct + z * st, y);
+                            xr * cp + yr * sp
+                        }
+                        // Turn by ψ about z, then into casing 1's frame.
+                        Half::Two => {
+                            let (xr, zr) = (x * cp - y * sp, z);
+                            -(xr * ct - zr * st)
+                        }
+                    });
+                }
+            }
+        }
+    }
+    reach
 }
 
 struct Row {
@@ -206,79 +313,190 @@ impl Row {
     }
 }
 
+/// Where the rod of one servo runs, in the servo casing's frame: the lever
+/// point over the sized joint range and the horn ball over the servo travel.
+struct RodSweep {
+    /// Lever ball centres.
+    lever: Vec<[f64; 3]>,
+    /// Horn ball centres.
+    horn: Vec<[f64; 3]>,
+}
+
+impl RodSweep {
+    /// Bounding box of every rod position's points beyond the casing's end
+    /// face (|x| >= `face`), or `None` when the rod never enters the casing.
+    fn inside_box(&self, face: f64) -> Option<BoxPlan> {
+        let mut b = BoxPlan {
+            x: [f64::MAX, f64::MIN],
+            y: [f64::MAX, f64::MIN],
+            z: [f64::MAX, f64::MIN],
+        };
+        let mut any = false;
+        for l in &self.lever {
+            for h in &self.horn {
+                for k in 0..=40 {
+                    let s = k as f64 / 40.0;
+                    let p = [0, 1, 2].map(|i| l[i] + s * (h[i] - l[i]));
+                    if p[0].abs() < face {
+                        continue;
+                    }
+                    any = true;
+                    for (r, v) in [&mut b.x, &mut b.y, &mut b.z].into_iter().zip(p) {
+                        r[0] = r[0].min(v);
+                        r[1] = r[1].max(v);
+                    }
+                }
+            }
+        }
+        any.then_some(b)
+    }
+}
+
+/// Inputs of one upright servo's plan.
+struct ServoSite {
+    /// Pocket x range (ears included).
+    pocket_x: [f64; 2],
+    /// +1 when the joint is at larger x (casing 1), -1 otherwise.
+    toward_joint: f64,
+    /// Horn direction at neutral along y.
+    horn_dir: f64,
+    /// Case bottom z.
+    bottom: f64,
+    /// Lever ball centres over the sized range, in this casing's frame.
+    lever_path: Vec<[f64; 3]>,
+    /// The casing's end face distance from the joint centre.
+    face: f64,
+    /// Casing top z (cuts open above it).
+    top: f64,
+}
+
 fn servo_plan(
     d: &ResolvedDesign,
-    pocket_x: [f64; 2],
-    side: f64,
-    toward_joint: f64,
-    z_shaft: f64,
+    site: ServoSite,
     width_in: f64,
     width: f64,
-    z_top: f64,
+    horn_r: f64,
 ) -> ServoPlan {
     let s = &d.servo;
     let c = d.component_clearance_mm;
     let [len, wid, hgt] = s.body_mm;
     let over = 0.5 * (s.ear_span_mm - len);
-    let x0 = pocket_x[0] + c + over;
-    let y_top = side * (0.5 * width_in - c);
-    let y_bot = y_top - side * hgt;
-    let ys = |a: f64, b: f64| [a.min(b), a.max(b)];
+    let x0 = site.pocket_x[0] + c + over;
+    // The case stands against the side away from its horn, leaving the
+    // other side for the rod.
+    let y_off = -site.horn_dir * (0.5 * width_in - c - 0.5 * wid).max(0.0);
     let body = BoxPlan {
         x: [x0, x0 + len],
-        y: ys(y_bot, y_top),
-        z: [z_shaft - 0.5 * wid, z_shaft + 0.5 * wid],
+        y: [y_off - 0.5 * wid, y_off + 0.5 * wid],
+        z: [site.bottom, site.bottom + hgt],
     };
-    let ear_y = ys(
-        y_bot + side * s.ear_underside_z_mm,
-        y_bot + side * (s.ear_underside_z_mm + s.ear_thickness_mm),
-    );
-    let ears = [
-        BoxPlan {
-            x: [x0 - over, x0],
-            y: ear_y,
-            z: body.z,
-        },
-        BoxPlan {
-            x: [x0 + len, x0 + len + over],
-            y: ear_y,
-            z: body.z,
-        },
+    let ear_z = [
+        site.bottom + s.ear_underside_z_mm,
+        site.bottom + s.ear_underside_z_mm + s.ear_thickness_mm,
     ];
-    // Screws go through the ear towards the case bottom into the casing: the
-    // hole starts at the slot face behind the ear (its overshoot runs back
-    // into the open slot, leaving no blind void).
-    let ear_face = if side > 0.0 {
-        ear_y[0] - c
-    } else {
-        ear_y[1] + c
-    };
+    let ears = [[x0 - over, x0], [x0 + len, x0 + len + over]].map(|x| BoxPlan {
+        x,
+        y: body.y,
+        z: ear_z,
+    });
+    // Screws go down through the ears into the casing below the ear slots.
     let holes = [x0 - 0.5 * over, x0 + len + 0.5 * over].map(|x| HolePlan {
-        mouth: [x, ear_face, z_shaft],
-        axis: 1,
-        depth: -side * MOUNT_HOLE_DEPTH_MM,
+        mouth: [x, y_off, ear_z[0] - c],
+        axis: 2,
+        depth: -MOUNT_HOLE_DEPTH_MM,
         diameter: TAP_DRILL_0_80_MM,
     });
     // The shaft sits at the case end nearer the joint.
-    let xs = if toward_joint < 0.0 {
-        x0 + s.shaft_from_near_end_mm
-    } else {
+    let xs = if site.toward_joint > 0.0 {
         x0 + len - s.shaft_from_near_end_mm
+    } else {
+        x0 + s.shaft_from_near_end_mm
     };
-    let shaft_slot = BoxPlan {
-        x: [xs - HUB_RADIUS_MM, xs + HUB_RADIUS_MM],
-        y: ys(side * (0.5 * width_in - 1.0), side * (0.5 * width + 1.0)),
-        z: [z_shaft - HUB_RADIUS_MM, z_top + 1.0],
+    let spline_top = site.bottom + s.shaft_top_z_mm;
+    let shaft = [xs, y_off, spline_top - BALL_OFFSET_MM];
+    let travel = s.travel_deg.to_radians();
+    let horn: Vec<[f64; 3]> = (-20..=20)
+        .map(|i| travel * i as f64 / 20.0)
+        .map(|a| {
+            [
+                xs - site.horn_dir * horn_r * a.sin(),
+                y_off + site.horn_dir * horn_r * a.cos(),
+                shaft[2],
+            ]
+        })
+        .collect();
+    // The horn and its ball turn in a recess over the servo pocket, through
+    // the side wall on the horn's side.
+    let reach = horn_r * travel.sin() + BALL_RADIUS_MM + c;
+    let pocket = [site.pocket_x[0] + c, site.pocket_x[1] - c];
+    let outside = 0.5 * width + 1.0;
+    let near = y_off - site.horn_dir * (HUB_RADIUS_MM + c);
+    // Towards the joint the horn may swing past the pocket: the recess then
+    // runs out through the end wall (nothing thinner than a wall is left).
+    let (mut x_lo, mut x_hi) = ((xs - reach).max(pocket[0]), (xs + reach).min(pocket[1]));
+    if site.toward_joint < 0.0 && xs - reach < pocket[0] {
+        x_lo = site.face - 1.0;
+    }
+    if site.toward_joint > 0.0 && xs + reach > pocket[1] {
+        x_hi = -site.face + 1.0;
+    }
+    let horn_recess = BoxPlan {
+        x: [x_lo, x_hi],
+        y: sorted(near, site.horn_dir * outside),
+        z: [shaft[2] - BALL_RADIUS_MM - c, site.top + 1.0],
     };
-    let y_horn = side * (0.5 * width + HORN_GAP_MM + HORN_THICKNESS_MM + BALL_OFFSET_MM);
+    // The rod's notch: every rod position inside the casing, grown by the
+    // rod radius and the clearance, opened to the top and out of the side.
+    let sweep = RodSweep {
+        lever: site.lever_path,
+        horn,
+    };
+    let grow = 0.5 * ROD_DIAMETER_MM + c;
+    let rod_notch = match sweep.inside_box(site.face) {
+        Some(b) => {
+            let inner = if site.horn_dir > 0.0 {
+                b.y[0] - grow
+            } else {
+                b.y[1] + grow
+            };
+            BoxPlan {
+                x: [b.x[0] - grow, b.x[1] + grow],
+                y: sorted(inner, site.horn_dir * outside),
+                z: [b.z[0] - grow, site.top + 1.0],
+            }
+        }
+        None => horn_recess,
+    };
     ServoPlan {
         body,
         ears,
-        shaft: [xs, y_horn, z_shaft],
-        side,
-        shaft_slot,
+        shaft,
+        spline_top,
+        horn_dir: site.horn_dir,
+        horn_r,
+        horn_recess,
+        rod_notch,
         holes,
     }
+}
+
+fn sorted(a: f64, b: f64) -> [f64; 2] {
+    [a.min(b), a.max(b)]
+}
+
+/// Lever ball centres of a lever point turned about `axis` (1 = y, 2 = z)
+/// by ±`max_deg`, seen from the other half.
+fn lever_path(p: [f64; 3], axis: usize, max_deg: f64) -> Vec<[f64; 3]> {
+    (-20..=20)
+        .map(|i| (max_deg * i as f64 / 20.0).to_radians())
+        .map(|t| {
+            let (s, c) = t.sin_cos();
+            match axis {
+                1 => [p[0] * c + p[2] * s, p[1], -p[0] * s + p[2] * c],
+                _ => [p[0] * c - p[1] * s, p[0] * s + p[1] * c, p[2]],
+            }
+        })
+        .collect()
 }
 
 /// Lays out the module for a resolved design.
@@ -286,7 +504,7 @@ pub fn layout(d: &ResolvedDesign) -> Layout {
     let c = d.component_clearance_mm;
     let t = d.wall_mm;
     let s = &d.servo;
-    let [_, s_wid, s_hgt] = s.body_mm;
+    let [_, s_wid, _] = s.body_mm;
     // --- U-joint: pins, bores, lugs, cross block.
     let pin_r = 0.5 * d.pin_diameter_mm;
     let bore_r = pin_r + d.bore_clearance_mm;
@@ -294,12 +512,52 @@ pub fn layout(d: &ResolvedDesign) -> Layout {
     let cross_half = lug_r;
     let lug_inner = cross_half + d.joint_gap_mm;
     let lug_t = t;
+    let lug_top = lug_inner + lug_t;
     let max_deg = d.joint_range_deg + RANGE_MARGIN_DEG;
-    let d1 = clear_distance(lug_inner + lug_t, lug_r, d.joint_gap_mm, max_deg);
-    let d2 = d1;
+    let lug_bar_half = lug_bar_half(lug_inner, lug_r, d.joint_gap_mm, max_deg);
+    // --- Linkages. The pitch lever ball sits just above casing 2's upper
+    // lug. The yaw lever ball sits outboard of casing 1's +y lug far enough
+    // that its rod, swung by the yaw, passes over the lug (a lug radius and
+    // a gap beyond its face). Horn arm = lever arm / drive ratio (servo
+    // travel over the sized range, at most 1).
+    let gap = d.joint_gap_mm;
+    let lever_arm_pitch = lug_top + LEVER_GAP_MM + BALL_RADIUS_MM;
+    let lever_arm_yaw = lug_top + lug_r + gap;
+    let ratio = (s.travel_deg / max_deg).min(1.0);
+    let horn = |arm: f64| (arm / ratio).max(s.horn_radius_mm);
+    let lever_pitch = [0.0, 0.0, lever_arm_pitch];
+    let lever_yaw = [0.0, lever_arm_yaw, 0.0];
+    // Stud bosses: 3 mm of material for the 0-80 stud, 2 mm either side of
+    // its axis.
+    let stud_block = STUD_BLOCK_MM;
+    let ball_face = BALL_RADIUS_MM + LEVER_GAP_MM;
+    let r_b = LEVER_BOSS_RADIUS_MM;
+    let corner_deg = d.joint_range_deg + CORNER_MARGIN_DEG;
+    // The pitch boss stands beside its ball (+y, away from the rod); the
+    // yaw post under its ball (its stud along the yaw axis, about which the
+    // rod swings).
+    // (The pitch boss is a wall across the pull: at least a wall thick.)
+    let pitch_boss_y = [ball_face, ball_face + stud_block.max(t + 0.3)];
+    let z_bot = -lug_top;
+    let yaw_post_z = [-ball_face - stud_block, -ball_face];
+    // --- Clearances from the joint: the other half's lugs, and the lever
+    // bosses turning with the other half.
+    let lugs = clear_distance(lug_top, lug_r, gap, max_deg);
+    let pitch_bracket_near = BoxPlan {
+        x: [-r_b, 0.0],
+        y: pitch_boss_y,
+        z: [lug_top - 0.3, lever_arm_pitch + r_b],
+    };
+    let yaw_post_box = BoxPlan {
+        x: [-r_b, r_b],
+        y: [lever_arm_yaw - r_b, lever_arm_yaw + r_b],
+        z: yaw_post_z,
+    };
+    let d1 = lugs.max(combined_reach(&pitch_bracket_near, Half::Two, max_deg, corner_deg) + gap);
+    let d2 = lugs.max(combined_reach(&yaw_post_box, Half::One, max_deg, corner_deg) + gap);
     // --- Cross-section: pockets as wide as the widest component on its side.
     let width_in = [
-        s_hgt,
+        s_wid,
         d.battery.body_mm[1],
         d.board.body_mm[1],
         d.switch.body_mm[0],
@@ -308,37 +566,27 @@ pub fn layout(d: &ResolvedDesign) -> Layout {
     .fold(0.0, f64::max)
         + 2.0 * c;
     let width = width_in + 2.0 * t;
-    // --- Linkage height: lever arm about the pitch axis = ratio × horn radius,
-    // with the ratio kept under servo travel / joint range.
-    let horn_r = s.horn_radius_mm;
-    // The pitch lever stands straight above the pitch axis, perpendicular to
-    // the rod at neutral, so the four-bar is close to linear: servo travel
-    // over the required range (with its margin) gives the most joint torque
-    // per servo torque that still reaches the range.
-    let ratio = (s.travel_deg / max_deg).min(1.0);
-    let z_rod = ratio * horn_r;
-    let z_shaft = z_rod - horn_r; // horn points up at neutral
-    let floor_top = z_shaft - 0.5 * s_wid - c;
-    let standing = |h: f64| floor_top + c + h;
+    // --- Heights: the bottom is flush with the lugs' bottom.
+    let floor_top = z_bot + t;
+    let bottom = floor_top + c;
     let sw = &d.switch;
     let board_stack = d.board.body_mm[0] + c + sw.body_mm[2];
     let z_top = [
-        z_shaft + 0.5 * s_wid,
-        standing(d.battery.body_mm[0]),
-        standing(board_stack),
-        lug_inner + lug_t,
+        bottom + s.shaft_top_z_mm + HORN_THICKNESS_MM,
+        bottom + d.battery.body_mm[0],
+        bottom + board_stack,
+        lug_top,
     ]
     .into_iter()
     .fold(f64::MIN, f64::max)
         + c;
-    let z_bot = (floor_top - t).min(-(lug_inner + lug_t));
     // --- Rows of pockets along x, from the joint outwards.
     let mut row1 = Row {
         x: -d1,
         step: -1.0,
         wall: t,
     };
-    let yaw_x = row1.pocket(s.ear_span_mm + 2.0 * c);
+    let pitch_x = row1.pocket(s.ear_span_mm + 2.0 * c);
     let bat_x = row1.pocket(d.battery.body_mm[2] + 2.0 * c);
     let tail_x = row1.x - t;
     let mut row2 = Row {
@@ -346,18 +594,46 @@ pub fn layout(d: &ResolvedDesign) -> Layout {
         step: 1.0,
         wall: t,
     };
-    let pitch_x = row2.pocket(s.ear_span_mm + 2.0 * c);
+    let yaw_x = row2.pocket(s.ear_span_mm + 2.0 * c);
     let board_x = row2.pocket(d.board.body_mm[2].max(d.switch.body_mm[1]) + 2.0 * c);
     let socket = (
         BOSS_RADIUS_MM + SOCKET_CLEARANCE_MM,
         BOSS_LENGTH_MM + SOCKET_CLEARANCE_MM,
     );
     let head_x = row2.x + t + socket.1;
+    let servo_pitch = servo_plan(
+        d,
+        ServoSite {
+            pocket_x: pitch_x,
+            toward_joint: 1.0,
+            horn_dir: -1.0,
+            bottom,
+            lever_path: lever_path(lever_pitch, 1, max_deg),
+            face: d1,
+            top: z_top,
+        },
+        width_in,
+        width,
+        horn(lever_arm_pitch),
+    );
+    let servo_yaw = servo_plan(
+        d,
+        ServoSite {
+            pocket_x: yaw_x,
+            toward_joint: -1.0,
+            horn_dir: 1.0,
+            bottom,
+            lever_path: lever_path(lever_yaw, 2, max_deg),
+            face: d2,
+            top: z_top,
+        },
+        width_in,
+        width,
+        horn(lever_arm_yaw),
+    );
     let inset = |r: [f64; 2]| [r[0] + c, r[1] - c];
-    let servo_yaw = servo_plan(d, yaw_x, -1.0, 1.0, z_shaft, width_in, width, z_top);
-    let servo_pitch = servo_plan(d, pitch_x, 1.0, -1.0, z_shaft, width_in, width, z_top);
     let centered = |w: f64| [-0.5 * w, 0.5 * w];
-    let bottom_up = |h: f64| [floor_top + c, floor_top + c + h];
+    let bottom_up = |h: f64| [bottom, bottom + h];
     let battery = BoxPlan {
         x: inset(bat_x),
         y: centered(d.battery.body_mm[1]),
@@ -381,22 +657,46 @@ pub fn layout(d: &ResolvedDesign) -> Layout {
         depth: 0.8 * t,
         diameter: TAP_DRILL_0_80_MM,
     });
-    let switch_mid = board_mid;
     let switch = BoxPlan {
         x: [
-            switch_mid - 0.5 * sw.body_mm[1],
-            switch_mid + 0.5 * sw.body_mm[1],
+            board_mid - 0.5 * sw.body_mm[1],
+            board_mid + 0.5 * sw.body_mm[1],
         ],
         y: centered(sw.body_mm[0]),
         z: [z_top - c - sw.body_mm[2], z_top - c],
     };
-    let y_rod = servo_pitch.shaft[1];
-    // Lever points sit just across the joint on the other half, in the rod plane.
-    // The pitch lever point stands on a bracket of casing 1 straight above
-    // the pitch axis; the yaw lever point sits on casing 2's side wall, its
-    // boss inside the end face.
-    let lever_pitch = [0.0, y_rod, z_rod];
-    let lever_yaw = [d2 + LEVER_BOSS_RADIUS_MM + 0.5, -y_rod, z_rod];
+    // Lever bosses: casing 2's pitch boss on a bar running from its body
+    // over its upper lug; casing 1's yaw post on a bar from its end face,
+    // joined to its side by a pad. The bars stop at the joint centre (x = 0)
+    // so the other half's lugs, turning, pass behind them.
+    let pitch_bracket = BoxPlan {
+        x: [-r_b, d2 + 1.0],
+        y: pitch_boss_y,
+        z: [lug_top - 0.3, lever_arm_pitch + r_b],
+    };
+    let pitch_stud = HolePlan {
+        mouth: [0.0, pitch_boss_y[0], lever_arm_pitch],
+        axis: 1,
+        depth: pitch_boss_y[1] - pitch_boss_y[0] + 1.0,
+        diameter: TAP_DRILL_0_80_MM,
+    };
+    let yaw_bracket = BoxPlan {
+        x: [-d1 - 1.0, r_b],
+        y: [lever_arm_yaw - r_b, lever_arm_yaw + r_b],
+        z: yaw_post_z,
+    };
+    let yaw_bracket_pad = BoxPlan {
+        x: [-d1 - 2.0 * t, -d1 + 0.5],
+        y: [(0.5 * width - 1.0).min(yaw_bracket.y[0]), yaw_bracket.y[1]],
+        z: yaw_post_z,
+    };
+    let yaw_stud = HolePlan {
+        mouth: [0.0, lever_arm_yaw, yaw_post_z[1]],
+        axis: 2,
+        // Blind, stopping short of the bracket's underside.
+        depth: -(stud_block - 0.5),
+        diameter: TAP_DRILL_0_80_MM,
+    };
     Layout {
         clearance: c,
         wall: t,
@@ -406,6 +706,7 @@ pub fn layout(d: &ResolvedDesign) -> Layout {
         cross_half,
         lug_inner,
         lug_t,
+        lug_bar_half,
         d1,
         d2,
         width_in,
@@ -413,11 +714,10 @@ pub fn layout(d: &ResolvedDesign) -> Layout {
         z: [z_bot, z_top],
         tail_x,
         head_x,
-        z_rod,
-        y_rod,
-        horn_r,
-        servo_yaw,
+        lever_arm_pitch,
+        lever_arm_yaw,
         servo_pitch,
+        servo_yaw,
         battery,
         board,
         board_holes,
@@ -425,16 +725,37 @@ pub fn layout(d: &ResolvedDesign) -> Layout {
         lever: (sw.lever_length_mm, 0.5 * sw.lever_diameter_mm),
         lever_pitch,
         lever_yaw,
+        pitch_bracket,
+        pitch_stud,
+        yaw_post_z,
+        yaw_bracket,
+        yaw_bracket_pad,
+        yaw_stud,
         boss: (BOSS_RADIUS_MM, BOSS_LENGTH_MM),
         socket,
         align_z: 0.5 * (z_bot + z_top),
+        sized_range_deg: max_deg,
     }
 }
 
 impl Layout {
-    /// Width over the horns, rods and ball links, mm.
+    /// Extent along y over the body, horns, ball links and lever brackets,
+    /// mm (lowest, highest).
+    pub fn y_extent(&self) -> [f64; 2] {
+        let mut lo = -0.5 * self.width;
+        let mut hi = 0.5 * self.width;
+        for s in [&self.servo_pitch, &self.servo_yaw] {
+            let tip = s.shaft[1] + s.horn_dir * (s.horn_r + BALL_RADIUS_MM);
+            lo = lo.min(tip);
+            hi = hi.max(tip);
+        }
+        hi = hi.max(self.lever_yaw[1] + LEVER_BOSS_RADIUS_MM);
+        [lo, hi]
+    }
+    /// Width over the horns, rods, ball links and brackets, mm.
     pub fn width_over_rods(&self) -> f64 {
-        2.0 * (self.y_rod + BALL_RADIUS_MM + 1.0)
+        let [lo, hi] = self.y_extent();
+        hi - lo
     }
     /// Pitch-axis spacing of assembled modules, mm.
     pub fn link_length(&self) -> f64 {
@@ -446,9 +767,11 @@ impl Layout {
 /// width (a servo too big for any layout), before any geometry is built.
 pub fn check_layout_fits(d: &ResolvedDesign) -> Result<(), DesignError> {
     let l = layout(d);
+    // The width first: a wall or servo that makes the module too wide also
+    // lengthens the lever arms, and the width is what the user changed.
     let w = l.width_over_rods();
     if w <= d.max_width_mm {
-        return Ok(());
+        return check_horn_reach(d, &l);
     }
     // Name what sets the width: the widest component, or the walls and
     // clearances around it.
@@ -478,6 +801,22 @@ pub fn check_layout_fits(d: &ResolvedDesign) -> Result<(), DesignError> {
             d.max_width_mm
         ),
     ))
+}
+
+/// Rejects a servo whose travel needs a horn arm longer than a crank allows.
+fn check_horn_reach(d: &ResolvedDesign, l: &Layout) -> Result<(), DesignError> {
+    let horn_r = l.servo_pitch.horn_r.max(l.servo_yaw.horn_r);
+    if horn_r > MAX_HORN_RADIUS_MM {
+        return Err(DesignError::bad(
+            "servo",
+            d.servo.name.clone(),
+            format!(
+                "its travel of +/-{} deg needs a {:.1} mm horn arm for the {:.1} deg sized joint range, longer than the {MAX_HORN_RADIUS_MM} mm horn crank allowed (lower joint_range_deg or pick a servo with more travel)",
+                d.servo.travel_deg, horn_r, l.sized_range_deg
+            ),
+        ));
+    }
+    Ok(())
 }
 
 #[cfg(test)]

@@ -30,12 +30,14 @@ pub fn build_module(design: &ResolvedDesign) -> Result<ModuleParts, GeometryErro
     let cross = cross::cross(&l)?;
     let components = components::place(&l, design)?;
     let rods = components::push_rods(&l, design);
+    let horns = components::horns(&l, design)?;
     Ok(ModuleParts {
         casing_1,
         casing_2,
         cross,
         components,
         rods,
+        horns,
         layout: components::summary(&l),
     })
 }
@@ -65,6 +67,9 @@ mod tests {
         }
         for c in &m.components {
             check_solid(&c.name, &c.envelope).unwrap();
+        }
+        for h in &m.horns {
+            check_solid(&h.servo, &h.mesh).unwrap();
         }
         eprintln!("{:#?}", m.layout);
     }

@@ -2,8 +2,8 @@
 //! module frame: x along the body towards the head, y to the side, z up, the
 //! U-joint centre at the origin, pitch axis along y, yaw axis along z.
 
-use crate::geometry::{Aabb, Axis, Mesh};
-use nalgebra::{Point3, Vector3};
+use crate::geometry::{extrude_convex, Aabb, Axis, GeometryError, Mesh};
+use nalgebra::{Isometry3, Point3, Rotation3, Translation3, UnitQuaternion, Vector3};
 use serde::Serialize;
 
 /// Which molded part.
@@ -210,6 +210,56 @@ impl PushRod {
     pub fn horn_point_mm(&self) -> Point3<f64> {
         self.shaft_center_mm + self.horn_neutral_dir * self.horn_radius_mm
     }
+
+    /// The rod at neutral as a solid between the two ball-link centres, mm
+    /// (a 16-sided prism of the rod diameter).
+    pub fn solid(&self) -> Result<Mesh, GeometryError> {
+        rod_solid(
+            self.horn_point_mm(),
+            self.lever_point_mm,
+            0.5 * self.rod_diameter_mm,
+        )
+    }
+}
+
+/// A rod of radius `r` from `a` to `b` in any direction, mm.
+pub fn rod_solid(a: Point3<f64>, b: Point3<f64>, r: f64) -> Result<Mesh, GeometryError> {
+    const FACETS: usize = 16;
+    let len = (b - a).norm();
+    let profile: Vec<(f64, f64)> = (0..FACETS)
+        .map(|i| std::f64::consts::TAU * i as f64 / FACETS as f64)
+        .map(|t| (r * t.cos(), r * t.sin()))
+        .collect();
+    let local = extrude_convex(Axis::Z, &profile, 0.0, len)?;
+    let dir = (b - a) / len;
+    let rot = Rotation3::rotation_between(&Vector3::z(), &dir)
+        .unwrap_or_else(|| Rotation3::from_axis_angle(&Vector3::x_axis(), std::f64::consts::PI));
+    let iso = Isometry3::from_parts(
+        Translation3::from(a.coords),
+        UnitQuaternion::from_rotation_matrix(&rot),
+    );
+    Ok(local.transformed(&iso))
+}
+
+/// A servo horn (the arm on the servo's output spline that carries the
+/// rod's ball link), a part of the module the checks see: it turns with the
+/// servo about [`Horn::shaft_axis`] through [`Horn::shaft_center_mm`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct Horn {
+    /// Joint its rod drives.
+    pub axis: JointAxis,
+    /// Name of the servo component it sits on.
+    pub servo: String,
+    /// Half carrying the servo.
+    pub carrier: Carrier,
+    /// The horn solid at neutral (hub and arm), mm, watertight.
+    pub mesh: Mesh,
+    /// A point on the servo's output axis, mm (the ball-link circle centre).
+    pub shaft_center_mm: Point3<f64>,
+    /// Unit output axis.
+    pub shaft_axis: Vector3<f64>,
+    /// Shaft to ball-link centre, mm.
+    pub radius_mm: f64,
 }
 
 /// Key dimensions of the laid-out module, mm.
@@ -225,8 +275,10 @@ pub struct ModuleLayout {
     pub body_width_mm: f64,
     /// Casing body extent along z (bottom, top).
     pub body_z_mm: [f64; 2],
-    /// Width over the push-rods and horns along y.
+    /// Width over the push-rods, horns and lever brackets along y.
     pub width_over_rods_mm: f64,
+    /// Extent along y over the push-rods, horns and brackets (lowest, highest).
+    pub y_extent_mm: [f64; 2],
     /// Half edge of the cross's centre block.
     pub cross_half_size_mm: f64,
     /// U-joint pin radius.
@@ -260,6 +312,8 @@ pub struct ModuleParts {
     pub components: Vec<PlacedComponent>,
     /// The two push-rod linkages (pitch, yaw).
     pub rods: Vec<PushRod>,
+    /// The servo horns (pitch, yaw), turning with their servos.
+    pub horns: Vec<Horn>,
     /// Key dimensions.
     pub layout: ModuleLayout,
 }
