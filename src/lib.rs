@@ -17,6 +17,7 @@
 //! | checks | [`checks`] | parts, mass | numbered pass/fail checks |
 //! | molds | [`molds`] | design, parts (features, pull directions) | [`molds::MoldSet`]: stage-1 and stage-2 mold pieces, cavities, checks |
 //! | gait | [`gait`] | link mass, length, inertia, joint range | torques, effort, speed |
+//! | verdict | [`verdict`] | gait, pitch linkage, servo, battery, board | servo-shaft margins, runtime, range, pass/fail, computed fixes |
 //! | firmware | [`firmware`] | optimised gait, linkage maps, servo, board | servo command table per module, C header |
 //! | toolpaths | [`toolpath`] | mold pieces, cutter catalog | RS-274 programs, times, simulated gouge and leftover |
 //! | cost | [`cost`] | design, parts, catalog rates and board parts, molds and machining times when given | [`cost::CostReport`]: BOM, cost per module and robot by quantity, DFA index |
@@ -47,3 +48,4 @@ pub mod parts;
 pub mod pipeline;
 pub mod report;
 pub mod toolpath;
+pub mod verdict;

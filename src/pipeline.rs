@@ -1,11 +1,24 @@
 //! Runs the stages of `modgen build` in order. Each stage takes the plain
 //! data of earlier stages and returns its own; nothing reaches back.
+//!
+//! The whole loop for one resolved design is [`run_loop`]: design → parts →
+//! mass → checks → gait (optimised with the computed link, bounded by the
+//! usable pitch range) → servo and battery verdict (→ fixes, optional).
+//! It does no I/O, holds no global state and is safe to call from many
+//! threads at once (design sweeps do). A new stage is one call in
+//! [`run_loop`] (or [`BuildOutput::checked`]-style method) and one optional
+//! field of [`BuildOutput`].
 
 use crate::checks::{run_all, CheckError, CheckOptions, CheckReport};
 use crate::design::ResolvedDesign;
+use crate::gait::{
+    optimise_gait, GaitError, GaitParams, GaitResult, LinkParams, OptimiseOptions, Step1Choice,
+};
 use crate::geometry::{check_solid, GeometryError};
 use crate::mass::{mass_report, MassReport};
+use crate::parts::JointAxis;
 use crate::parts::{build_module, ModuleParts};
+use crate::verdict::{judge, Drive, FixOptions, Fixes, Verdict, VerdictError, VerdictOptions};
 use serde::Serialize;
 use serde_json::{json, Value};
 
@@ -22,8 +35,180 @@ pub struct BuildOutput {
     pub checks: Option<CheckReport>,
     /// BOM and cost, once run ([`BuildOutput::costed`]).
     pub cost: Option<crate::cost::CostReport>,
+    /// The gait and its verdict, once run ([`BuildOutput::with_gait`]).
+    pub gait: Option<GaitStage>,
     /// The mold tooling, once built ([`BuildOutput::with_molds`]).
     pub molds: Option<crate::molds::MoldSet>,
+}
+
+/// The gait settings of the loop (the gait angle is the checks' one,
+/// [`CheckOptions::gait_angle_deg`], so the checks and the gait agree).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct GaitSettings {
+    /// Step time t_s, s.
+    pub step_time_s: f64,
+    /// Coulomb coefficient at the sliding contact.
+    pub mu: f64,
+    /// Samples per step.
+    pub samples: usize,
+    /// Step 1 actuation.
+    pub step1: Step1Choice,
+    /// Optimiser settings.
+    #[serde(skip)]
+    pub optimise: OptimiseOptions,
+}
+
+impl Default for GaitSettings {
+    fn default() -> Self {
+        let r = GaitParams::reference();
+        GaitSettings {
+            step_time_s: r.step_time_s,
+            mu: r.mu,
+            samples: r.samples,
+            step1: Step1Choice::Best,
+            optimise: OptimiseOptions::default(),
+        }
+    }
+}
+
+/// Options of the whole loop ([`run_loop`]).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct LoopOptions {
+    /// Check limits; `gait_angle_deg` is also the gait's angle.
+    pub checks: CheckOptions,
+    /// Gait settings; `None` skips the gait and the verdict (`--no-gait`).
+    pub gait: Option<GaitSettings>,
+    /// Derating, runtime and range targets.
+    pub verdict: VerdictOptions,
+    /// Search the fixes when the verdict fails, with these candidates
+    /// (re-runs the loop per servo and per gait setting: seconds, not
+    /// milliseconds); `None` skips the search.
+    pub fixes: Option<FixOptions>,
+}
+
+impl LoopOptions {
+    /// The loop of `modgen build`: default checks, the reference gait
+    /// settings, default verdict options, no fixes search.
+    pub fn with_gait() -> Self {
+        LoopOptions {
+            gait: Some(GaitSettings::default()),
+            ..LoopOptions::default()
+        }
+    }
+}
+
+/// The gait stage of a build: the link it used, the optimised gait and its
+/// verdict (or why the gait could not run), and the fixes if searched.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct GaitStage {
+    /// The link the gait used: the mass stage's, never a default.
+    pub link: LinkParams,
+    /// The gait's parameters.
+    pub params: GaitParams,
+    /// The optimised gait (`None` when it could not run).
+    pub result: Option<GaitResult>,
+    /// The verdict on it (`None` when the gait could not run).
+    pub verdict: Option<Verdict>,
+    /// Why the gait could not run (e.g. the usable pitch range is below
+    /// the gait angle).
+    pub not_run: Option<String>,
+    /// The fixes, when searched and the verdict failed.
+    pub fixes: Option<Fixes>,
+}
+
+impl GaitStage {
+    /// Whether the verdict passed.
+    pub fn pass(&self) -> bool {
+        self.verdict.as_ref().is_some_and(|v| v.pass)
+    }
+
+    /// The `gait` document of `modgen build --json` and `reports/gait.json`:
+    /// the link the gait used, its parameters, each step's summary, the
+    /// verdict and the suggestions (the fixes, when searched).
+    pub fn document(&self) -> Value {
+        let p = &self.params;
+        let steps: Vec<Value> = self.result.as_ref().map_or(Vec::new(), |g| {
+            g.steps
+                .iter()
+                .map(|s| {
+                    let r = &s.result;
+                    json!({
+                        "step": r.step,
+                        "mechanism": r.mechanism.name(),
+                        "mirrored": r.mirrored,
+                        "global_joints": r.global_joints,
+                        "effort_n2m2s": r.effort_n2m2s,
+                        "peak_torque_nm": r.peak_torque_nm(),
+                        "rms_torque_nm": r.rms_torque_nm(),
+                        "peak_joint_speed_rad_s": r.peak_joint_speed_rad_s(),
+                        "feasible": r.feasible(),
+                        "violations": r.violations,
+                    })
+                })
+                .collect()
+        });
+        let suggestions = self.fixes.as_ref().map(|f| {
+            json!({
+                "servos": f.passing_servos,
+                "gait_settings": f.passing_gait_settings.iter().map(|g| json!({
+                    "gait_angle_deg": g.gait_angle_deg,
+                    "step_time_s": g.step_time_s,
+                    "torque_margin": g.torque_margin,
+                    "speed_margin": g.speed_margin,
+                    "runtime_h": g.runtime_h,
+                    "range_m": g.range_m,
+                })).collect::<Vec<_>>(),
+                "largest_envelope_angle_deg": f.largest_envelope_angle_deg,
+                "required_servo": f.required_servo,
+            })
+        });
+        json!({
+            "link": self.link,
+            "params": {
+                "links": p.link_count,
+                "gait_angle_deg": p.gait_angle_rad.to_degrees(),
+                "step_time_s": p.step_time_s,
+                "mu": p.mu,
+                "joint_range_deg": p.joint_range_rad.to_degrees(),
+                "samples": p.samples,
+            },
+            "not_run": self.not_run,
+            "feasible": self.result.as_ref().map(|g| g.feasible),
+            "total_effort_n2m2s": self.result.as_ref().and_then(|g| g.total_effort_n2m2s),
+            "advance_m": self.result.as_ref().map(|g| g.advance_m),
+            "cycle_time_s": self.result.as_ref().map(|g| g.cycle_time_s),
+            "speed_m_s": self.result.as_ref().map(|g| g.speed_m_s),
+            "steps": steps,
+            "verdict": self.verdict,
+            "suggestions": suggestions,
+            "fixes": self.fixes,
+        })
+    }
+}
+
+/// Why the loop stopped.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum LoopError {
+    /// A part is not a valid solid.
+    #[error("geometry: {0}")]
+    Geometry(#[from] GeometryError),
+    /// The checks could not run (a bad option or a broken mesh).
+    #[error(transparent)]
+    Checks(#[from] CheckError),
+    /// A gait parameter out of range (names the flag).
+    #[error(transparent)]
+    Gait(#[from] GaitError),
+    /// A verdict option out of range (names the flag).
+    #[error(transparent)]
+    Verdict(#[from] VerdictError),
+}
+
+/// The whole loop for one resolved design: parts, mass, checks, then (with
+/// `opts.gait`) the gait optimised with the computed link and bounded by
+/// the usable pitch range, its verdict, and (with `opts.fixes`, when the
+/// verdict fails) the fixes. Plain data out, no I/O; thread-safe.
+pub fn run_loop(design: &ResolvedDesign, opts: &LoopOptions) -> Result<BuildOutput, LoopError> {
+    build(design)?.checked(&opts.checks)?.with_gait(opts)
 }
 
 /// The summary `modgen build` prints (and, with `--json`, its document).
@@ -124,6 +309,89 @@ impl BuildOutput {
         Ok(self)
     }
 
+    /// Runs the gait stage (see [`BuildOutput::gait_stage`]) and keeps it.
+    pub fn with_gait(mut self, opts: &LoopOptions) -> Result<Self, LoopError> {
+        self.gait = self.gait_stage(opts)?;
+        Ok(self)
+    }
+
+    /// The gait's parameters for this build: the computed link (its centre
+    /// of mass from the rear pitch axis included), N + 1 links for N modules
+    /// (one pitch joint per module, an end link with a dummy half at each
+    /// end, as in the URDF and the firmware table), the usable pitch range
+    /// as the joint range.
+    pub fn gait_params(&self, settings: &GaitSettings, gait_angle_deg: f64) -> GaitParams {
+        let l = &self.mass.link;
+        GaitParams {
+            link: LinkParams {
+                mass_kg: l.mass_kg,
+                length_m: l.length_m,
+                izz_kg_m2: l.izz_kg_m2,
+                // The link frame sits at the rear pitch axis, x to the head.
+                com_from_rear_m: l.com_m[0],
+            },
+            link_count: self.design.modules as usize + 1,
+            gait_angle_rad: gait_angle_deg.to_radians(),
+            step_time_s: settings.step_time_s,
+            mu: settings.mu,
+            joint_range_rad: self.usable_range_deg(JointAxis::Pitch).to_radians(),
+            samples: settings.samples,
+        }
+    }
+
+    /// The gait and its verdict on this (checked) build, without keeping
+    /// it: a sweep over gait settings calls this on one build many times.
+    /// `None` when `opts.gait` is `None`.
+    pub fn gait_stage(&self, opts: &LoopOptions) -> Result<Option<GaitStage>, LoopError> {
+        let Some(settings) = &opts.gait else {
+            return Ok(None);
+        };
+        opts.verdict.validate()?;
+        let map = self
+            .checks
+            .as_ref()
+            .and_then(|c| c.linkage_map(JointAxis::Pitch))
+            .ok_or(VerdictError::NoLinkage)?;
+        let params = self.gait_params(settings, opts.checks.gait_angle_deg);
+        let mut stage = GaitStage {
+            link: params.link,
+            params,
+            result: None,
+            verdict: None,
+            not_run: None,
+            fixes: None,
+        };
+        if params.joint_range_rad < params.gait_angle_rad {
+            // Validate the rest first, so a bad flag is still named.
+            GaitParams {
+                joint_range_rad: params.gait_angle_rad,
+                ..params
+            }
+            .validate()
+            .map_err(modules_named)?;
+            stage.not_run = Some(format!(
+                "the usable pitch range ±{:.1} deg is below the gait angle {:.1} deg",
+                params.joint_range_rad.to_degrees(),
+                params.gait_angle_rad.to_degrees()
+            ));
+        } else {
+            let gait = optimise_gait(&params, &[], settings.step1, &settings.optimise)
+                .map_err(modules_named)?;
+            let drive = Drive {
+                pitch_linkage: map,
+                servo: &self.design.servo,
+                battery: &self.design.battery,
+                supply_v: self.design.board.output_v,
+            };
+            stage.verdict = Some(judge(&gait, drive, &opts.verdict));
+            stage.result = Some(gait);
+        }
+        if opts.fixes.is_some() && !stage.pass() {
+            stage.fixes = Some(crate::verdict::fixes::search(self, &stage, opts));
+        }
+        Ok(Some(stage))
+    }
+
     /// Builds the stage-1 and stage-2 molds of this build.
     pub fn with_molds(
         mut self,
@@ -204,6 +472,22 @@ impl BuildOutput {
     }
 }
 
+/// The gait's link count is the design's module count: say so in its error.
+fn modules_named(e: GaitError) -> GaitError {
+    match e {
+        GaitError::BadValue { field, value, .. } if field == "links" => GaitError::bad(
+            "modules",
+            // The gait has one link more than the robot has modules.
+            value
+                .parse::<u64>()
+                .map(|links| links.saturating_sub(1).to_string())
+                .unwrap_or(value),
+            "4 to 19 modules for the gait (modules + 1 links, 5 to 20; or --no-gait)",
+        ),
+        other => other,
+    }
+}
+
 /// Builds the parts, checks every solid is watertight, computes the mass
 /// properties.
 pub fn build(design: &ResolvedDesign) -> Result<BuildOutput, GeometryError> {
@@ -221,6 +505,7 @@ pub fn build(design: &ResolvedDesign) -> Result<BuildOutput, GeometryError> {
         mass,
         checks: None,
         cost: None,
+        gait: None,
         molds: None,
     })
 }

@@ -32,6 +32,7 @@ fn build_writes_every_output() {
         "reports/mass.json",
         "reports/robot.urdf",
         "reports/checks.json",
+        "reports/gait.json",
     ] {
         assert!(dir.join(f).is_file(), "missing {f}");
     }
@@ -84,9 +85,9 @@ fn reference_meets_the_envelope_targets() {
     // Computed, not assumed: two servos, battery, board, switch and urethane.
     let module = s["module_mass_kg"].as_f64().unwrap();
     assert!(module > 3.0 * 0.015, "module mass {module}");
-    // Four STLs, mass.json, robot.urdf, checks.json; bom.csv, bom.json,
-    // cost.json and report.pdf.
-    assert_eq!(doc["written"].as_array().unwrap().len(), 11);
+    // Four STLs, mass.json, robot.urdf, checks.json, gait.json; bom.csv,
+    // bom.json, cost.json and report.pdf.
+    assert_eq!(doc["written"].as_array().unwrap().len(), 12);
     assert!(
         doc["checks"].as_array().unwrap().len() > 20,
         "the checks are part of the build output"

@@ -565,8 +565,36 @@ fn validate_servo(s: &Servo) -> Result<(), CatalogError> {
             r.speed_s_per_60deg,
         )?;
         positive("servo", &s.name, "ratings.volts", r.volts)?;
+        for (field, v) in [
+            ("ratings.idle_current_ma", r.idle_current_ma),
+            ("ratings.running_current_ma", r.running_current_ma),
+            ("ratings.stall_current_a", r.stall_current_a),
+        ] {
+            if let Some(v) = v {
+                positive("servo", &s.name, field, v)?;
+            }
+        }
     }
-    Ok(())
+    validate_servo_electrics(s)
+}
+
+/// The optional supply range and control kind.
+fn validate_servo_electrics(s: &Servo) -> Result<(), CatalogError> {
+    let ordered = |field: &str, pair: Option<[f64; 2]>| match pair {
+        Some([lo, hi]) if !(lo.is_finite() && hi.is_finite() && lo > 0.0 && hi >= lo) => Err(bad(
+            "servo",
+            &s.name,
+            field,
+            &format!("[{lo}, {hi}]"),
+            "[low, high] with 0 < low <= high",
+        )),
+        _ => Ok(()),
+    };
+    ordered("supply_v", s.supply_v)?;
+    match s.control.as_deref() {
+        None | Some("pwm") | Some("serial") => Ok(()),
+        Some(other) => Err(bad("servo", &s.name, "control", other, "pwm or serial")),
+    }
 }
 
 /// The field names an `estimated` list may hold for `entry`: its top-level

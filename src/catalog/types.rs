@@ -44,6 +44,10 @@ pub struct ServoRating {
     /// Idle current, mA.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub idle_current_ma: Option<f64>,
+    /// Stall current at this voltage, A (the servo's `stall_current_a`
+    /// where not given).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub stall_current_a: Option<f64>,
 }
 
 /// A hobby servo. Body frame: length along the case's long side, width
@@ -87,6 +91,14 @@ pub struct Servo {
     /// Manufacturer's part number, where known (bill of materials).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub mpn: Option<String>,
+    /// Supply voltage range the servo runs on, V ([`Servo::supply_range_v`]
+    /// gives the hobby-servo 4.8-6.0 V where absent).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub supply_v: Option<[f64; 2]>,
+    /// How it is commanded: `pwm` (hobby pulse) or `serial` (smart bus
+    /// servo); `pwm` where absent.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub control: Option<String>,
     /// Unit price by quantity.
     pub price_usd: Vec<PriceBreak>,
     /// Command pulse convention; `None` where no source gave it (the
@@ -98,6 +110,10 @@ pub struct Servo {
     pub provenance: Provenance,
 }
 
+/// The supply range assumed for a hobby servo whose entry gives none, V:
+/// the 4.8 V (4-cell NiCd/NiMH) and 6.0 V (5-cell) ratings hobby servos are
+/// specified at.
+pub const HOBBY_SERVO_SUPPLY_V: [f64; 2] = [4.8, 6.0];
 /// How a servo reads its command pulse: the output sits at neutral for
 /// `neutral_us` and turns by `travel_deg` (the servo's field) for
 /// `travel_us` either side; widths outside `range_us` are not accepted;
@@ -455,6 +471,16 @@ impl Servo {
             .rev()
             .find(|r| r.volts <= volts + 1e-9)
             .unwrap_or(&self.ratings[0])
+    }
+
+    /// The supply voltage range the servo runs on, V.
+    pub fn supply_range_v(&self) -> [f64; 2] {
+        self.supply_v.unwrap_or(HOBBY_SERVO_SUPPLY_V)
+    }
+
+    /// Stall current at a rating, A.
+    pub fn stall_current_at(&self, rating: &ServoRating) -> f64 {
+        rating.stall_current_a.unwrap_or(self.stall_current_a)
     }
 }
 

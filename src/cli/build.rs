@@ -3,10 +3,106 @@
 use super::check::{check_error, CheckFlags};
 use super::{print_json, CliError, DesignFlags};
 use crate::export::{build_files, write_atomically};
-use crate::pipeline::build;
+use crate::pipeline::{build, GaitSettings, GaitStage, LoopError, LoopOptions};
+use crate::verdict::{FixOptions, PowerOptions, VerdictOptions};
 use clap::Args;
 use serde_json::json;
 use std::path::PathBuf;
+
+/// The gait and verdict flags of `modgen build` (the gait angle is the
+/// checks' `--gait-angle`).
+#[derive(Debug, Clone, Args)]
+pub struct LoopFlags {
+    /// Skip the gait and the servo and battery verdict.
+    #[arg(long)]
+    pub no_gait: bool,
+    /// Gait step time t_s, s.
+    #[arg(
+        long,
+        value_name = "S",
+        default_value_t = 1.0,
+        allow_negative_numbers = true
+    )]
+    pub step_time: f64,
+    /// Coulomb coefficient at the sliding contact.
+    #[arg(
+        long,
+        value_name = "MU",
+        default_value_t = 0.4,
+        allow_negative_numbers = true
+    )]
+    pub mu: f64,
+    /// Gait samples per step.
+    #[arg(long, value_name = "M", default_value_t = 21)]
+    pub samples: usize,
+    /// Fraction of the servo's stall torque counted on.
+    #[arg(
+        long,
+        value_name = "FRACTION",
+        default_value_t = 0.5,
+        allow_negative_numbers = true
+    )]
+    pub derate: f64,
+    /// Runtime the mission needs, hours.
+    #[arg(
+        long,
+        value_name = "H",
+        default_value_t = 1.0,
+        allow_negative_numbers = true
+    )]
+    pub runtime_h: f64,
+    /// Distance the mission needs, metres.
+    #[arg(
+        long,
+        value_name = "M",
+        default_value_t = 300.0,
+        allow_negative_numbers = true
+    )]
+    pub range_m: f64,
+    /// Fraction of the pack's capacity that may be used.
+    #[arg(
+        long,
+        value_name = "FRACTION",
+        default_value_t = 0.8,
+        allow_negative_numbers = true
+    )]
+    pub usable_capacity: f64,
+    /// Do not search fixes when the verdict fails.
+    #[arg(long)]
+    pub no_fixes: bool,
+}
+
+impl LoopFlags {
+    /// The loop options, with the catalog's servos as fix candidates.
+    pub fn options(
+        &self,
+        checks: crate::checks::CheckOptions,
+        catalog: &crate::catalog::Catalog,
+    ) -> LoopOptions {
+        let gait = (!self.no_gait).then(|| GaitSettings {
+            step_time_s: self.step_time,
+            mu: self.mu,
+            samples: self.samples,
+            ..GaitSettings::default()
+        });
+        let fixes = (!self.no_fixes && !self.no_gait)
+            .then(|| FixOptions::with_servos(catalog.servos.values().cloned().collect()));
+        LoopOptions {
+            checks,
+            gait,
+            verdict: VerdictOptions {
+                derate: self.derate,
+                power: PowerOptions {
+                    usable_fraction: self.usable_capacity,
+                    runtime_target_h: self.runtime_h,
+                    range_target_m: self.range_m,
+                    ..PowerOptions::default()
+                },
+            },
+            fixes,
+        }
+    }
+}
 
 /// Arguments of `modgen build`.
 #[derive(Debug, Args)]
@@ -17,6 +113,9 @@ pub struct BuildArgs {
     /// The check limits and --strict.
     #[command(flatten)]
     pub checks: CheckFlags,
+    /// The gait and verdict.
+    #[command(flatten)]
+    pub gait: LoopFlags,
     /// Output folder; parts/, molds/ and reports/ go below it.
     #[arg(long, value_name = "DIR", default_value = ".")]
     pub out: PathBuf,
@@ -34,8 +133,14 @@ pub fn run(args: BuildArgs) -> Result<(), CliError> {
     let (catalog, design) = args.design.resolve()?;
     let opts = args.checks.options()?;
     let (rates, quantity) = super::cost::cost_setup(&catalog, args.quantity)?;
+    let loop_opts = args.gait.options(opts.clone(), &catalog);
+    loop_opts
+        .verdict
+        .validate()
+        .map_err(|e| CliError::Input(e.to_string()))?;
     let output = build(&design).map_err(|e| CliError::Failed(format!("geometry: {e}")))?;
     let output = output.checked(&opts).map_err(check_error)?;
+    let output = output.with_gait(&loop_opts).map_err(loop_error)?;
     let output = output
         .costed(&catalog.electronics, &rates, quantity)
         .map_err(|e| CliError::Input(e.to_string()))?;
@@ -49,6 +154,7 @@ pub fn run(args: BuildArgs) -> Result<(), CliError> {
             "summary": summary,
             "mass": output.mass_feed(),
             "checks": output.checks.as_ref().map(|c| &c.checks),
+            "gait": output.gait.as_ref().map(GaitStage::document),
             "written": paths,
         }))?;
         return verdict(&args.checks, &output);
@@ -117,6 +223,9 @@ pub fn run(args: BuildArgs) -> Result<(), CliError> {
     for w in &summary.warnings {
         println!("  warning: {w}");
     }
+    if let Some(stage) = &output.gait {
+        print!("{}", gait_text(stage));
+    }
     println!(
         "  wrote {} files below {}",
         written.len(),
@@ -125,9 +234,154 @@ pub fn run(args: BuildArgs) -> Result<(), CliError> {
     verdict(&args.checks, &output)
 }
 
-fn verdict(flags: &CheckFlags, output: &crate::pipeline::BuildOutput) -> Result<(), CliError> {
-    match &output.checks {
-        Some(report) => flags.verdict(report),
-        None => Ok(()),
+fn loop_error(e: LoopError) -> CliError {
+    match e {
+        LoopError::Checks(c) => check_error(c),
+        LoopError::Gait(g) => CliError::Input(g.to_string()),
+        LoopError::Verdict(v) => CliError::Input(v.to_string()),
+        other => CliError::Failed(other.to_string()),
     }
+}
+
+/// Under `--strict`, a failed check or a failed verdict is exit code 3.
+fn verdict(flags: &CheckFlags, output: &crate::pipeline::BuildOutput) -> Result<(), CliError> {
+    if let Some(report) = &output.checks {
+        flags.verdict(report)?;
+    }
+    match &output.gait {
+        Some(stage) if flags.strict && !stage.pass() => Err(CliError::Strict(format!(
+            "the servo and battery verdict failed: {}",
+            stage.verdict.as_ref().map_or_else(
+                || stage.not_run.clone().unwrap_or_default(),
+                |v| v.reasons.join("; ")
+            )
+        ))),
+        _ => Ok(()),
+    }
+}
+
+fn margin(v: Option<f64>) -> String {
+    v.map_or("n/a".into(), |v| format!("{v:.3}"))
+}
+
+/// The gait, verdict and fixes lines of the text summary.
+fn gait_text(stage: &GaitStage) -> String {
+    let p = &stage.params;
+    let mut o = format!(
+        "  gait: {} links of {:.1} mm, {:.1} g, I_zz {:.3e} kg m2 (the computed link); angle {:.1} deg, step {:.2} s, mu {}, pitch range ±{:.1} deg\n",
+        p.link_count,
+        p.link.length_m * 1e3,
+        p.link.mass_kg * 1e3,
+        p.link.izz_kg_m2,
+        p.gait_angle_rad.to_degrees(),
+        p.step_time_s,
+        p.mu,
+        p.joint_range_rad.to_degrees()
+    );
+    if let Some(why) = &stage.not_run {
+        o += &format!("  verdict: FAIL: the gait cannot run: {why}\n");
+    }
+    if let (Some(g), Some(v)) = (&stage.result, &stage.verdict) {
+        o += &format!(
+            "    {}; effort {}, speed {:.2} cm/s ({:.2} cm per {:.1} s cycle)\n",
+            if g.feasible { "feasible" } else { "INFEASIBLE" },
+            g.total_effort_n2m2s
+                .map_or("undefined".into(), |e| format!("{e:.4e} N2m2s")),
+            g.speed_m_s * 100.0,
+            g.advance_m * 100.0,
+            g.cycle_time_s
+        );
+        let a = &v.actuator;
+        o += &format!(
+            "    servo at the shaft ({} at {:.1} V: stall {:.3} N m x derate {}, no-load {:.2} rad/s): torque margin {} (straight-line start {}), speed margin {} (start {})\n",
+            a.line.servo,
+            a.line.supply_v,
+            a.line.stall_torque_nm,
+            a.line.derate,
+            a.line.no_load_speed_rad_s,
+            margin(v.torque_margin),
+            margin(a.straight_line_torque_margin),
+            margin(v.speed_margin),
+            margin(a.straight_line_speed_margin)
+        );
+        let pw = &v.power;
+        o += &format!(
+            "    power: {:.2} W from the packs, {:.0} J/m; peak module current {:.2} A (pack allows {:.2} A); runtime {:.2} h (target {}), range {:.0} m (target {})\n",
+            pw.average_power_w,
+            pw.energy_per_m_j,
+            pw.peak_current_a,
+            pw.battery_max_current_a,
+            pw.runtime_h,
+            pw.options.runtime_target_h,
+            pw.range_m,
+            pw.options.range_target_m
+        );
+        o += &format!("  verdict: {}\n", v.one_line());
+    }
+    if let Some(f) = &stage.fixes {
+        let unfit = f
+            .servos
+            .iter()
+            .filter(|s| s.module_mass_kg.is_none())
+            .count();
+        o += &format!(
+            "  fixes: servos that pass: {} ({} tried, {} do not fit the layout)\n",
+            if f.passing_servos.is_empty() {
+                "none".into()
+            } else {
+                f.passing_servos.join(", ")
+            },
+            f.servos.len(),
+            unfit
+        );
+        let best = f
+            .servos
+            .iter()
+            .filter(|s| s.torque_margin.is_some())
+            .max_by(|a, b| {
+                a.torque_margin
+                    .partial_cmp(&b.torque_margin)
+                    .unwrap_or(std::cmp::Ordering::Equal)
+            });
+        if let (true, Some(b)) = (f.passing_servos.is_empty(), best) {
+            o += &format!(
+                "    best torque margin among them: {} ({})\n",
+                b.servo,
+                margin(b.torque_margin)
+            );
+        }
+        o += &format!(
+            "    gait settings where {} passes: {}\n",
+            stage.verdict.as_ref().map_or("the servo".to_string(), |v| v
+                .actuator
+                .line
+                .servo
+                .clone()),
+            if f.passing_gait_settings.is_empty() {
+                format!("none of {} tried", f.gait_settings.len())
+            } else {
+                f.passing_gait_settings
+                    .iter()
+                    .map(|g| format!("{:.0} deg / {:.1} s", g.gait_angle_deg, g.step_time_s))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            }
+        );
+        if let Some(a) = f.largest_envelope_angle_deg {
+            o += &format!(
+                "    largest gait angle whose envelope fits the section limit: {a:.1} deg\n"
+            );
+        }
+        if let Some(r) = &f.required_servo {
+            o += &format!(
+                "    this module needs a servo of at least {} kg cm stall at {:.2} rad/s no-load, or {} s/60 deg at {:.3} N m stall (derate {})\n",
+                r.stall_torque_kg_cm.map_or("(no torque suffices)".into(), |t| format!("{t:.2}")),
+                r.at_no_load_speed_rad_s,
+                r.speed_s_per_60deg.map_or("(no speed suffices)".into(), |s| format!("{s:.3}")),
+                r.at_stall_torque_nm,
+                r.derate
+            );
+        }
+    }
+    o
 }

@@ -39,6 +39,14 @@ pub fn build_files(out: &BuildOutput) -> Result<Vec<OutputFile>, String> {
         path: PathBuf::from("reports/robot.urdf"),
         bytes: robot_urdf(out).into_bytes(),
     });
+    if let Some(gait) = &out.gait {
+        let text =
+            serde_json::to_string_pretty(&gait.document()).map_err(|e| e.to_string())? + "\n";
+        files.push(OutputFile {
+            path: PathBuf::from("reports/gait.json"),
+            bytes: text.into_bytes(),
+        });
+    }
     if let Some(checks) = &out.checks {
         let text = serde_json::to_string_pretty(checks).map_err(|e| e.to_string())? + "\n";
         files.push(OutputFile {

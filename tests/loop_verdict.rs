@@ -1,0 +1,385 @@
+//! The closed loop: build -> mass -> optimised gait -> servo and battery
+//! verdict -> fixes. End to end through `modgen build`, and through the
+//! library entry [`modgen::pipeline::run_loop`].
+
+mod common;
+use common::*;
+use modgen::catalog::load_builtin;
+use modgen::design::{resolve, DesignInput};
+use modgen::gait::{gait_steps, StepModel};
+use modgen::pipeline::{run_loop, LoopOptions};
+use serde_json::Value;
+
+const SERVOS: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/loop_servos.toml");
+
+/// A gait the model can walk with the reference module (more modules and a
+/// flatter bump than the reference 6-link, 45° cycle), with mission targets
+/// small enough that only the servo decides.
+const WALKABLE: &[&str] = &[
+    "--modules",
+    "10",
+    "--gait-angle",
+    "20",
+    "--runtime-h",
+    "0.1",
+    "--range-m",
+    "1",
+];
+
+fn build_json(name: &str, extra: &[&str]) -> Value {
+    let dir = scratch(name);
+    let mut args = vec![
+        "build",
+        "--json",
+        "--catalog",
+        SERVOS,
+        "--out",
+        dir.to_str().unwrap(),
+    ];
+    args.extend_from_slice(extra);
+    let out = modgen(&args);
+    assert!(
+        out.status.success(),
+        "build {extra:?} failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
+fn num(v: &Value, ptr: &str) -> f64 {
+    v.pointer(ptr)
+        .and_then(Value::as_f64)
+        .unwrap_or_else(|| panic!("{ptr} is not a number in {v}"))
+}
+
+#[test]
+fn the_gait_gets_exactly_the_computed_link_and_its_torques_follow_the_density() {
+    let mut catalog = load_builtin().unwrap();
+    let design = resolve(&DesignInput::default(), &catalog).unwrap();
+    let opts = LoopOptions::with_gait();
+    let light = run_loop(&design, &opts).unwrap();
+    let rho = design.material.density_kg_m3;
+    catalog
+        .materials
+        .get_mut(&design.material.name)
+        .unwrap()
+        .density_kg_m3 = 2.0 * rho;
+    let heavy_design = resolve(&DesignInput::default(), &catalog).unwrap();
+    let heavy = run_loop(&heavy_design, &opts).unwrap();
+    // Molded volume in the link: the parts' own volumes (from their meshes).
+    let volume: f64 = light.mass.parts.iter().map(|p| p.volume_m3.unwrap()).sum();
+    let dm = heavy.mass.link.mass_kg - light.mass.link.mass_kg;
+    assert!(
+        (dm - volume * rho).abs() < 1e-9,
+        "link mass change {dm} kg, casing volume x density change {} kg",
+        volume * rho
+    );
+    for b in [&light, &heavy] {
+        let g = b.gait.as_ref().unwrap();
+        let l = &b.mass.link;
+        assert_eq!(g.link.mass_kg, l.mass_kg);
+        assert_eq!(g.link.length_m, l.length_m);
+        assert_eq!(g.link.izz_kg_m2, l.izz_kg_m2);
+        assert_eq!(g.link.com_from_rear_m, l.com_m[0]);
+        // One pitch joint per module, an end link at each end.
+        assert_eq!(g.params.link_count, b.design.modules as usize + 1);
+        assert_eq!(
+            g.params.joint_range_rad,
+            b.usable_range_deg(modgen::parts::JointAxis::Pitch)
+                .to_radians()
+        );
+    }
+    // Re-evaluating the loop's optimised trajectories on a step model built
+    // from the mass report's link gives the loop's torques exactly: the gait
+    // ran on that link. Doubling the casing density raises every step's
+    // peak torque.
+    let peaks = |b: &modgen::pipeline::BuildOutput| -> Vec<f64> {
+        let stage = b.gait.as_ref().unwrap();
+        let l = &b.mass.link;
+        let link = modgen::gait::LinkParams {
+            mass_kg: l.mass_kg,
+            length_m: l.length_m,
+            izz_kg_m2: l.izz_kg_m2,
+            com_from_rear_m: l.com_m[0],
+        };
+        let p = modgen::gait::GaitParams {
+            link,
+            ..stage.params
+        };
+        let plans = gait_steps(p.link_count, p.gait_angle_rad);
+        stage
+            .result
+            .as_ref()
+            .unwrap()
+            .steps
+            .iter()
+            .map(|s| {
+                let m = StepModel::new(
+                    plans[s.result.step - 1].with_mechanism(s.result.mechanism),
+                    p,
+                );
+                let again = m.evaluate(&StepModel::params_from_rows(&s.result.controls_rad));
+                assert_eq!(
+                    again.torque_nm, s.result.torque_nm,
+                    "step {}",
+                    s.result.step
+                );
+                again.peak_torque_nm().into_iter().fold(0.0, f64::max)
+            })
+            .collect()
+    };
+    let (a, b) = (peaks(&light), peaks(&heavy));
+    for (i, (x, y)) in a.iter().zip(&b).enumerate() {
+        assert!(y > &(1.3 * x), "step {}: {x} -> {y} N m", i + 1);
+    }
+}
+
+#[test]
+fn a_huge_servo_passes_a_tiny_one_fails_and_the_margin_is_the_json_ratio() {
+    let mut args = vec!["--servo", "mega-micro", "--no-fixes"];
+    args.extend_from_slice(WALKABLE);
+    let mega = build_json("loop_mega", &args);
+    let g = &mega["gait"];
+    assert_eq!(
+        g["feasible"], true,
+        "the test gait must be walkable: {}",
+        g["steps"]
+    );
+    let v = &g["verdict"];
+    assert_eq!(v["pass"], true, "reasons: {}", v["reasons"]);
+    // The line by hand from the catalog figures: 400 kg cm, 0.02 s/60° at
+    // 4.8 V (the highest rating not above the board's 5 V), derate 0.5.
+    let stall_nm = 400.0 * 0.0980665;
+    let no_load = (std::f64::consts::PI / 3.0) / 0.02;
+    let mut min_margin = f64::INFINITY;
+    for d in v["actuator"]["optimised"].as_array().unwrap() {
+        let t = &d["torque"];
+        if t.is_null() {
+            continue;
+        }
+        let (demand, available, at) = (num(t, "/demand"), num(t, "/available"), num(t, "/at"));
+        let by_hand = 0.5 * stall_nm * (1.0 - at / no_load);
+        assert!(
+            (available - by_hand).abs() < 1e-9 * by_hand,
+            "{available} vs {by_hand}"
+        );
+        assert!((num(t, "/margin") - available / demand).abs() < 1e-12 * available / demand);
+        min_margin = min_margin.min(available / demand);
+    }
+    assert!(min_margin.is_finite());
+    assert!((num(v, "/torque_margin") - min_margin).abs() < 1e-12 * min_margin);
+    assert!(min_margin >= 1.0);
+
+    args[1] = "nano-micro";
+    let nano = build_json("loop_nano", &args);
+    let v = &nano["gait"]["verdict"];
+    assert_eq!(v["pass"], false);
+    assert!(num(v, "/torque_margin") < 1.0);
+    assert!(
+        v["reasons"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .any(|r| r.as_str().unwrap().contains("torque")),
+        "{}",
+        v["reasons"]
+    );
+    // Same module (same case and mass), so the same link and demands.
+    assert_eq!(nano["gait"]["link"], mega["gait"]["link"]);
+}
+
+/// The built-in catalog with the test servos merged in.
+fn test_catalog() -> modgen::catalog::Catalog {
+    let mut cat = load_builtin().unwrap();
+    let text = std::fs::read_to_string(SERVOS).unwrap();
+    modgen::catalog::parse_catalog(&text, SERVOS, &mut cat).unwrap();
+    cat
+}
+
+/// The walkable gait of [`WALKABLE`] as loop options, with the fixes
+/// searched over `servos` at the requested gait setting only.
+fn walkable_options(servos: Vec<modgen::catalog::Servo>) -> LoopOptions {
+    let mut o = LoopOptions::with_gait();
+    o.checks.gait_angle_deg = 20.0;
+    o.verdict.power.runtime_target_h = 0.1;
+    o.verdict.power.range_target_m = 1.0;
+    o.fixes = Some(modgen::verdict::FixOptions {
+        gait_angles_deg: vec![20.0],
+        step_times_s: vec![1.0],
+        ..modgen::verdict::FixOptions::with_servos(servos)
+    });
+    o
+}
+
+#[test]
+fn a_suggested_servo_built_on_its_own_passes_its_own_verdict() {
+    let cat = test_catalog();
+    let input = |servo: &str| DesignInput {
+        servo: Some(servo.into()),
+        modules: Some(10),
+        ..DesignInput::default()
+    };
+    let candidates = vec![
+        cat.servos["mega-micro"].clone(),
+        cat.servos["nano-micro"].clone(),
+        cat.servos["sg90"].clone(),
+    ];
+    let opts = walkable_options(candidates);
+    let failing = run_loop(&resolve(&input("hs55"), &cat).unwrap(), &opts).unwrap();
+    let stage = failing.gait.as_ref().unwrap();
+    assert!(!stage.pass());
+    let fixes = stage
+        .fixes
+        .as_ref()
+        .expect("a failed verdict searches fixes");
+    assert_eq!(
+        fixes.passing_servos,
+        vec!["mega-micro".to_string()],
+        "{:?}",
+        fixes.servos
+    );
+    assert_eq!(fixes.servos.len(), 3);
+    for name in &fixes.passing_servos {
+        let alone = run_loop(
+            &resolve(&input(name), &cat).unwrap(),
+            &LoopOptions {
+                fixes: None,
+                ..opts.clone()
+            },
+        )
+        .unwrap();
+        let v = alone.gait.as_ref().unwrap().verdict.as_ref().unwrap();
+        assert!(v.pass, "{name}: {:?}", v.reasons);
+        let trial = fixes.servos.iter().find(|t| &t.servo == name).unwrap();
+        assert!(trial.confirmed);
+        let m = trial.module_mass_kg.unwrap();
+        assert!((m - alone.mass.module.mass_kg).abs() < 1e-12 * m);
+    }
+}
+
+#[test]
+fn the_required_servo_put_on_the_module_sits_on_the_line() {
+    let cat = load_builtin().unwrap();
+    let design = resolve(&DesignInput::default(), &cat).unwrap();
+    let mut opts = LoopOptions::with_gait();
+    opts.fixes = Some(modgen::verdict::FixOptions {
+        gait_angles_deg: vec![],
+        step_times_s: vec![],
+        ..modgen::verdict::FixOptions::with_servos(vec![])
+    });
+    let out = run_loop(&design, &opts).unwrap();
+    let stage = out.gait.as_ref().unwrap();
+    let req = stage
+        .fixes
+        .as_ref()
+        .unwrap()
+        .required_servo
+        .clone()
+        .unwrap();
+    let stall_kg_cm = req.stall_torque_kg_cm.unwrap();
+    // The HS-55 with that stall torque at its own 4.8 V speed: the module is
+    // the same (only the torque figure changes), so the same demands.
+    let with = |kg_cm: f64| {
+        let mut s = design.servo.clone();
+        for r in &mut s.ratings {
+            r.stall_torque_kg_cm = kg_cm;
+        }
+        modgen::verdict::fixes::judge_with(&out, stage, &s, &opts).unwrap()
+    };
+    let on = with(stall_kg_cm);
+    assert!(
+        (on.torque_margin.unwrap() - 1.0).abs() < 1e-9,
+        "{:?}",
+        on.torque_margin
+    );
+    let below = with(0.99 * stall_kg_cm);
+    assert!(below.torque_margin.unwrap() < 1.0);
+    assert!(
+        stall_kg_cm > 10.0 * 1.1,
+        "the HS-55's 1.1 kg cm is far short: {stall_kg_cm}"
+    );
+}
+
+#[test]
+fn the_reference_build_says_its_verdict_and_what_the_module_would_need() {
+    let dir = scratch("loop_reference_text");
+    let out = modgen(&["build", "--servo", "hs55", "--out", dir.to_str().unwrap()]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8(out.stdout).unwrap();
+    let line = text
+        .lines()
+        .find(|l| l.trim_start().starts_with("verdict:"))
+        .unwrap_or_else(|| panic!("no verdict line in\n{text}"));
+    assert!(
+        line.contains("FAIL") && line.contains("hs55") && line.contains("torque margin"),
+        "{line}"
+    );
+    assert!(
+        text.contains("this module needs a servo of at least"),
+        "{text}"
+    );
+    let doc: Value =
+        serde_json::from_slice(&std::fs::read(dir.join("reports/gait.json")).unwrap()).unwrap();
+    let mass: Value =
+        serde_json::from_slice(&std::fs::read(dir.join("reports/mass.json")).unwrap()).unwrap();
+    assert_eq!(doc["link"]["mass_kg"], mass["link"]["mass_kg"]);
+    assert_eq!(doc["link"]["length_m"], mass["link"]["length_m"]);
+    assert_eq!(doc["link"]["izz_kg_m2"], mass["link"]["izz_kg_m2"]);
+    assert!(num(&doc, "/suggestions/required_servo/stall_torque_nm") > 0.0);
+}
+
+#[test]
+fn bad_verdict_options_exit_2_naming_the_flag_and_write_nothing() {
+    for (flag, value) in [
+        ("--derate", "0"),
+        ("--derate", "1.5"),
+        ("--runtime-h", "-1"),
+        ("--range-m", "nan"),
+        ("--usable-capacity", "0"),
+        ("--step-time", "0"),
+        ("--mu", "-0.1"),
+    ] {
+        let dir = scratch(&format!("loop_bad_{}", flag.trim_start_matches('-')));
+        let out = modgen(&["build", flag, value, "--out", dir.to_str().unwrap()]);
+        assert_eq!(out.status.code(), Some(2), "{flag} {value}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            err.contains(flag.trim_start_matches("--")) && err.lines().count() == 1,
+            "{flag}: {err}"
+        );
+        assert!(
+            files_below(&dir).is_empty(),
+            "{flag}: wrote {:?}",
+            files_below(&dir)
+        );
+    }
+}
+
+#[test]
+fn no_gait_skips_the_gait_and_too_few_modules_for_it_are_named() {
+    let dir = scratch("loop_no_gait");
+    let out = modgen(&[
+        "build",
+        "--no-gait",
+        "--json",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(out.status.success());
+    let doc: Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert!(doc["gait"].is_null());
+    assert!(!dir.join("reports/gait.json").exists());
+    let dir = scratch("loop_three_modules");
+    let out = modgen(&["build", "--modules", "3", "--out", dir.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("modules = 3") && err.contains("--no-gait"),
+        "{err}"
+    );
+    assert!(files_below(&dir).is_empty());
+}
