@@ -39,6 +39,9 @@ pub struct BuildOutput {
     pub gait: Option<GaitStage>,
     /// The mold tooling, once built ([`BuildOutput::with_molds`]).
     pub molds: Option<crate::molds::MoldSet>,
+    /// The CNC programs of the mold pieces, once planned
+    /// ([`BuildOutput::with_toolpaths`]).
+    pub toolpaths: Option<crate::toolpath::ToolpathSet>,
 }
 
 /// The gait settings of the loop (the gait angle is the checks' one,
@@ -401,6 +404,23 @@ impl BuildOutput {
         Ok(self)
     }
 
+    /// Plans, writes and verifies the programs of every mold piece with a
+    /// machining side (nothing when the molds are not built).
+    pub fn with_toolpaths(
+        mut self,
+        catalog: &crate::catalog::Catalog,
+        opts: &crate::toolpath::ToolpathOptions,
+    ) -> Result<Self, crate::toolpath::ToolpathError> {
+        if let Some(molds) = &self.molds {
+            let pieces =
+                crate::toolpath::pieces_from_molds(molds, &self.design.tooling_material.name);
+            if !pieces.is_empty() {
+                self.toolpaths = Some(crate::toolpath::plan_pieces(&pieces, catalog, opts)?);
+            }
+        }
+        Ok(self)
+    }
+
     /// The `reports/mass.json` document: the mass report plus the units and
     /// the joint range the gait model reads.
     pub fn mass_feed(&self) -> Value {
@@ -507,5 +527,6 @@ pub fn build(design: &ResolvedDesign) -> Result<BuildOutput, GeometryError> {
         cost: None,
         gait: None,
         molds: None,
+        toolpaths: None,
     })
 }

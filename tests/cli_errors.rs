@@ -105,7 +105,7 @@ const TABLE: &[Row] = &[
     // Check limits.
     row(&["build", "--max-section", "0"], 2, &["--max-section = 0", "allowed: more than 0"]),
     row(&["build", "--gait-angle", "0"], 2, &["--gait-angle = 0", "at most 90"]),
-    row(&["check", "--flute-length", "-1"], 2, &["--flute-length = -1", "at most 500"]),
+    row(&["check", "--cutters", "em-nope"], 2, &["--cutters = em-nope", "allowed: catalog cutters", "em-eighth-ball-long"]),
     // Design files.
     with_files(&["build", "--design", "d.toml"], &[("d.toml", "wal_mm = 3.0\n")], 2,
         &["design file 'd.toml'", "unknown field `wal_mm`", "expected one of", "wall_mm"]),

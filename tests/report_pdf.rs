@@ -139,6 +139,25 @@ fn the_report_opens_holds_the_numbers_and_every_page_renders() {
         };
         assert!(line.contains(verdict), "{name}: {line}");
     }
+    // The loop ran in the build: the summary says the verdict of
+    // reports/gait.json, and every gait step has its torque plot with the
+    // servo's available torque drawn beside it.
+    let gait: Value =
+        serde_json::from_slice(&std::fs::read(dir.join("reports/gait.json")).unwrap()).unwrap();
+    let pass = gait["verdict"]["pass"].as_bool().unwrap();
+    assert!(text.contains(if pass { "PASS" } else { "FAIL: servo" }));
+    let steps = gait["steps"].as_array().unwrap().len();
+    assert!(steps > 0);
+    for k in 1..=steps {
+        assert!(
+            text.contains(&format!("step {k} (")),
+            "torque plot of step {k}"
+        );
+    }
+    assert!(
+        text.matches("servo available").count() >= steps,
+        "an available-torque line per step"
+    );
     // The BOM rows: every line of bom.csv's MPNs and extended prices.
     let csv = std::fs::read_to_string(dir.join("reports/bom.csv")).unwrap();
     let bom: Value =

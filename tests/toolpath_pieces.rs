@@ -119,11 +119,10 @@ fn a_shifted_program_is_caught_as_a_gouge() {
 /// Runs rs274 on a program with its tool table: the canonical output, or
 /// the interpreter's complaint.
 fn rs274(program: &str, table: &str) -> Result<String, String> {
-    let dir = std::env::temp_dir().join(format!(
-        "modgen-rs274-{}-{}",
-        std::process::id(),
-        program.len()
-    ));
+    // A directory per call: the tests run in parallel in one process.
+    static CALLS: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+    let n = CALLS.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
+    let dir = std::env::temp_dir().join(format!("modgen-rs274-{}-{n}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let (ngc, tbl, out) = (
         dir.join("p.ngc"),

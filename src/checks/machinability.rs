@@ -133,6 +133,13 @@ pub fn mold_height_field(
 /// no material within `r_fit` is above it) and cut with radius `r_cover`;
 /// `r_fit < r_cover` makes the grid err towards reachable.
 pub fn rest_material(hf: &HeightField, r_fit: f64, r_cover: f64) -> Vec<f64> {
+    let (flat, ball) = rest_material_by_shape(hf, r_fit, r_cover);
+    flat.iter().zip(&ball).map(|(f, b)| f.min(*b)).collect()
+}
+
+/// Per cell: material a flat end mill leaves and material a ball end mill
+/// of the same radius leaves, mm (as [`rest_material`]).
+pub fn rest_material_by_shape(hf: &HeightField, r_fit: f64, r_cover: f64) -> (Vec<f64>, Vec<f64>) {
     let disc = |r: f64| {
         let k = (r / hf.cell).floor() as i64;
         let mut offsets: Vec<(i64, i64, f64)> = Vec::new();
@@ -179,7 +186,8 @@ pub fn rest_material(hf: &HeightField, r_fit: f64, r_cover: f64) -> Vec<f64> {
             ball_c[(j * nx + i) as usize] = b;
         }
     }
-    let mut left = vec![0.0; g.len()];
+    let mut left_flat = vec![0.0; g.len()];
+    let mut left_ball = vec![0.0; g.len()];
     for j in 0..ny {
         for i in 0..nx {
             if level_2k[(j * nx + i) as usize] {
@@ -196,10 +204,11 @@ pub fn rest_material(hf: &HeightField, r_fit: f64, r_cover: f64) -> Vec<f64> {
                 b = b.min(ball_c[q] - bump);
             }
             let idx = (j * nx + i) as usize;
-            left[idx] = (f.min(b) - g[idx]).max(0.0);
+            left_flat[idx] = (f - g[idx]).max(0.0);
+            left_ball[idx] = (b - g[idx]).max(0.0);
         }
     }
-    left
+    (left_flat, left_ball)
 }
 
 /// Per cell: true when every cell within `k` cells along x and y (the
@@ -242,8 +251,12 @@ fn level_over_square(hf: &HeightField, k: usize) -> Vec<bool> {
 /// A connected set of cells the cutter cannot reach.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct UnreachableRegion {
-    /// `too_narrow` or `too_deep`.
+    /// `too_narrow` or `too_deep` (no cutter reaches it), or
+    /// `smaller_cutter` (the largest cutter does not, others do).
     pub reason: &'static str,
+    /// The cutters that reach every cell of the region (none for
+    /// `too_narrow` and `too_deep`).
+    pub reached_by: Vec<String>,
     /// Centre in the part frame (x, y), mm.
     pub centroid_mm: [f64; 2],
     /// Smallest corner (x, y), mm.
@@ -266,10 +279,12 @@ pub struct MachinabilityReport {
     pub half: MoldHalf,
     /// Grid cell, mm.
     pub grid_mm: f64,
-    /// Cutter diameter, mm.
+    /// Largest cutter diameter, mm.
     pub cutter_diameter_mm: f64,
-    /// Flute length, mm.
+    /// Longest reach of the cutters, mm.
     pub flute_length_mm: f64,
+    /// The cutters considered (catalog names).
+    pub cutters: Vec<String>,
     /// Deepest point below the half's highest point, mm.
     pub cavity_depth_mm: f64,
     /// Total unreachable area, mm².
@@ -319,7 +334,12 @@ fn cell_regions(hf: &HeightField, class: &[u8], worst: &[f64]) -> Vec<Unreachabl
             }
         }
         out.push(UnreachableRegion {
-            reason: if c == 2 { "too_deep" } else { "too_narrow" },
+            reason: match c {
+                2 => "too_deep",
+                3 => "smaller_cutter",
+                _ => "too_narrow",
+            },
+            reached_by: Vec::new(),
             centroid_mm: [sx / n as f64, sy / n as f64],
             min_mm: lo,
             max_mm: hi,
@@ -364,12 +384,90 @@ pub fn unreachable_regions(
     (max_depth, cell_regions(hf, &class, &worst))
 }
 
-/// Checks both stage-1 mold halves of a part.
+/// A cutter as the check sees it.
+#[derive(Debug, Clone)]
+struct Reach {
+    name: String,
+    diameter_mm: f64,
+    ball: bool,
+    reach_mm: f64,
+}
+
+/// Per cutter, per cell: does the cutter reach the cell (leaves no more
+/// than [`LEFT_TOLERANCE_MM`] and the cell is within its reach)?
+fn reached_cells(hf: &HeightField, cutters: &[Reach]) -> (Vec<Vec<bool>>, Vec<f64>) {
+    let top = hf.height.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let depth: Vec<f64> = hf.height.iter().map(|h| top - h).collect();
+    // One rest-material pass per distinct diameter gives both shapes.
+    let mut by_diameter: Vec<(f64, Vec<f64>, Vec<f64>)> = Vec::new();
+    let mut out = Vec::new();
+    for c in cutters {
+        if !by_diameter
+            .iter()
+            .any(|(d, _, _)| (*d - c.diameter_mm).abs() < 1e-9)
+        {
+            let r = 0.5 * c.diameter_mm;
+            // Fitted one cell under, cut one cell over (see unreachable_regions).
+            let (f, b) = rest_material_by_shape(hf, r - hf.cell, r + hf.cell);
+            by_diameter.push((c.diameter_mm, f, b));
+        }
+        let (_, f, b) = by_diameter
+            .iter()
+            .find(|(d, _, _)| (*d - c.diameter_mm).abs() < 1e-9)
+            .expect("computed above");
+        let left = if c.ball { b } else { f };
+        out.push(
+            (0..left.len())
+                .map(|k| left[k] <= LEFT_TOLERANCE_MM && depth[k] <= c.reach_mm)
+                .collect(),
+        );
+    }
+    (out, depth)
+}
+
+/// Checks both stage-1 mold halves of a part against the shop's cutters
+/// (`opts.cutters`; a flat and a ball of `cutter_diameter_mm` reaching
+/// `opts.cutter_flute_length_mm` when the list is empty). Regions the
+/// largest cutter misses are listed with the cutters that reach them; the
+/// check fails on the area no cutter reaches.
 pub fn check_machinability(
     part: &Part,
     cutter_diameter_mm: f64,
     opts: &CheckOptions,
 ) -> Vec<MachinabilityReport> {
+    let mut cutters: Vec<Reach> = opts
+        .cutters
+        .iter()
+        .map(|c| Reach {
+            name: c.name.clone(),
+            diameter_mm: c.diameter_mm,
+            ball: c.shape == "ball",
+            reach_mm: c.reach_mm,
+        })
+        .collect();
+    if cutters.is_empty() {
+        for ball in [false, true] {
+            cutters.push(Reach {
+                name: format!(
+                    "{cutter_diameter_mm} mm {}",
+                    if ball { "ball" } else { "flat" }
+                ),
+                diameter_mm: cutter_diameter_mm,
+                ball,
+                reach_mm: opts.cutter_flute_length_mm,
+            });
+        }
+    }
+    // Largest first (ties: longest reach).
+    cutters.sort_by(|a, b| {
+        b.diameter_mm
+            .total_cmp(&a.diameter_mm)
+            .then(b.reach_mm.total_cmp(&a.reach_mm))
+            .then(a.name.cmp(&b.name))
+    });
+    let largest = cutters[0].diameter_mm;
+    let longest = cutters.iter().map(|c| c.reach_mm).fold(0.0, f64::max);
+    let names: Vec<String> = cutters.iter().map(|c| c.name.clone()).collect();
     // Work in a frame where the pull is +z.
     let pull = part.parting.pull.normalize();
     let rot = Rotation3::rotation_between(&pull, &Vector3::z())
@@ -382,13 +480,42 @@ pub fn check_machinability(
             .collect::<Vec<Point3<f64>>>(),
         part.mesh.triangles.clone(),
     );
-    let margin = cutter_diameter_mm + 2.0 * opts.machining_grid_mm;
+    let margin = largest + 2.0 * opts.machining_grid_mm;
     [MoldHalf::Top, MoldHalf::Bottom]
         .into_iter()
         .map(|half| {
             let hf = mold_height_field(&mesh, part.parting.plane_mm, half, opts.machining_grid_mm, margin);
-            let (depth, mut regions) = unreachable_regions(&hf, cutter_diameter_mm, opts.cutter_flute_length_mm);
-            // Back to the part frame (identity for the usual +z pull).
+            let (reached, depth) = reached_cells(&hf, &cutters);
+            let largest_ok: Vec<bool> = (0..depth.len()).map(|k| cutters.iter().zip(&reached).any(|(c, r)| c.diameter_mm == largest && r[k])).collect();
+            let any_ok: Vec<bool> = (0..depth.len()).map(|k| reached.iter().any(|r| r[k])).collect();
+            let class: Vec<u8> = (0..depth.len())
+                .map(|k| {
+                    if largest_ok[k] {
+                        0
+                    } else if any_ok[k] {
+                        3
+                    } else if depth[k] > longest {
+                        2
+                    } else {
+                        1
+                    }
+                })
+                .collect();
+            let worst: Vec<f64> = (0..depth.len()).map(|k| depth[k]).collect();
+            let mut regions = cell_regions(&hf, &class, &worst);
+            // Which cutters reach every cell of each region.
+            for r in &mut regions {
+                if r.reason != "smaller_cutter" {
+                    continue;
+                }
+                let cells: Vec<usize> = (0..depth.len())
+                    .filter(|&k| {
+                        let (x, y) = (hf.x0 + (k % hf.nx) as f64 * hf.cell, hf.y0 + (k / hf.nx) as f64 * hf.cell);
+                        class[k] == 3 && x >= r.min_mm[0] && x <= r.max_mm[0] && y >= r.min_mm[1] && y <= r.max_mm[1]
+                    })
+                    .collect();
+                r.reached_by = cutters.iter().zip(&reached).filter(|(_, ok)| cells.iter().all(|&k| ok[k])).map(|(c, _)| c.name.clone()).collect();
+            }
             let back = rot.inverse();
             for r in &mut regions {
                 for v in [&mut r.centroid_mm, &mut r.min_mm, &mut r.max_mm] {
@@ -396,30 +523,38 @@ pub fn check_machinability(
                     *v = [p.x, p.y];
                 }
             }
-            let area: f64 = regions.iter().map(|r| r.area_mm2).fold(0.0, |a, b| a + b);
+            let none: Vec<&UnreachableRegion> = regions.iter().filter(|r| r.reason != "smaller_cutter").collect();
+            let area: f64 = none.iter().map(|r| r.area_mm2).sum();
+            let narrow: f64 = none.iter().filter(|r| r.reason == "too_narrow").map(|r| r.area_mm2).sum();
+            let smaller: Vec<&UnreachableRegion> = regions.iter().filter(|r| r.reason == "smaller_cutter").collect();
+            let mut by: Vec<String> = smaller.iter().flat_map(|r| r.reached_by.iter().cloned()).collect();
+            by.sort();
+            by.dedup();
+            let max_depth = depth.iter().copied().fold(0.0, f64::max);
             let tag = match half {
                 MoldHalf::Top => "top",
                 MoldHalf::Bottom => "bottom",
             };
-            let narrow: f64 = regions.iter().filter(|r| r.reason == "too_narrow").map(|r| r.area_mm2).sum();
-            let deep: f64 = area - narrow;
             let detail = format!(
-                "{} regions: {narrow:.1} mm2 too narrow for the {cutter_diameter_mm} mm cutter, {deep:.1} mm2 deeper than its {} mm flutes (cavity {depth:.1} mm deep){}",
-                regions.len(),
-                opts.cutter_flute_length_mm,
-                regions
-                    .iter()
+                "{} regions no cutter reaches ({narrow:.1} mm2 too narrow, {:.1} mm2 deeper than the longest reach {longest} mm; cavity {max_depth:.1} mm deep){}; {} regions ({:.1} mm2) too tight for the {largest} mm cutters, reached by {}",
+                none.len(),
+                area - narrow,
+                none.iter()
                     .max_by(|a, b| a.area_mm2.total_cmp(&b.area_mm2))
-                    .map(|r| format!("; largest {:.1} mm2 {} at ({:.1}, {:.1}) mm", r.area_mm2, r.reason, r.centroid_mm[0], r.centroid_mm[1]))
-                    .unwrap_or_default()
+                    .map(|r| format!(", largest {:.1} mm2 {} at ({:.1}, {:.1}) mm", r.area_mm2, r.reason, r.centroid_mm[0], r.centroid_mm[1]))
+                    .unwrap_or_default(),
+                smaller.len(),
+                smaller.iter().map(|r| r.area_mm2).sum::<f64>(),
+                if by.is_empty() { "no single cutter each".to_string() } else { by.join(", ") }
             );
             MachinabilityReport {
                 part: part.kind,
                 half,
                 grid_mm: opts.machining_grid_mm,
-                cutter_diameter_mm,
-                flute_length_mm: opts.cutter_flute_length_mm,
-                cavity_depth_mm: depth,
+                cutter_diameter_mm: largest,
+                flute_length_mm: longest,
+                cutters: names.clone(),
+                cavity_depth_mm: max_depth,
                 unreachable_area_mm2: area,
                 regions,
                 result: CheckResult::new(format!("machinability_{}_{tag}", part.kind.file_stem()), area, 0.0, "mm2", Bound::AtMost, detail),
@@ -552,5 +687,76 @@ mod tests {
                 assert!(r.cavity_depth_mm > 5.0);
             }
         }
+    }
+
+    #[test]
+    fn regions_name_the_cutters_that_reach_them() {
+        // Two pockets with a 5 mm wall between them: in the top mold half a
+        // 5 mm slot, too narrow for the 1/4 in cutters, open to the 1/8 in.
+        let r = 3.4;
+        let plate = rounded_box(
+            Point3::new(0.0, 0.0, 0.0),
+            Point3::new(40.0, 24.0, 8.0),
+            Axis::Z,
+            r,
+        )
+        .unwrap();
+        let pockets = [
+            rounded_box(
+                Point3::new(4.0, 4.0, 2.0),
+                Point3::new(17.5, 20.0, 9.0),
+                Axis::Z,
+                r,
+            )
+            .unwrap(),
+            rounded_box(
+                Point3::new(22.5, 4.0, 2.0),
+                Point3::new(36.0, 20.0, 9.0),
+                Axis::Z,
+                r,
+            )
+            .unwrap(),
+        ];
+        let mesh = crate::geometry::difference_all(&plate, &pockets).unwrap();
+        let (_, parts) = crate::checks::test_support::reference();
+        let part = Part {
+            mesh,
+            ..parts.casing_1.clone()
+        };
+        let opts = CheckOptions::default();
+        assert!(opts.cutters.len() >= 4, "the built-in catalog's cutters");
+        let top = &check_machinability(&part, 3.175, &opts)[0];
+        let slot: Vec<_> = top
+            .regions
+            .iter()
+            .filter(|g| g.centroid_mm[0] > 17.0 && g.centroid_mm[0] < 23.0)
+            .collect();
+        assert!(!slot.is_empty(), "{:?}", top.regions);
+        for g in &slot {
+            assert_eq!(g.reason, "smaller_cutter", "{g:?}");
+            assert!(
+                g.reached_by.iter().all(|n| n.starts_with("em-eighth")) && !g.reached_by.is_empty(),
+                "{g:?}"
+            );
+        }
+        // Only 1/4 in cutters: the slot is reached by none.
+        let quarter = CheckOptions {
+            cutters: opts
+                .cutters
+                .iter()
+                .filter(|c| c.diameter_mm > 6.0)
+                .cloned()
+                .collect(),
+            ..opts.clone()
+        };
+        let top = &check_machinability(&part, 3.175, &quarter)[0];
+        assert!(
+            top.regions.iter().any(|g| g.reason == "too_narrow"
+                && g.centroid_mm[0] > 17.0
+                && g.centroid_mm[0] < 23.0),
+            "{:?}",
+            top.regions
+        );
+        assert!(!top.result.pass);
     }
 }

@@ -131,6 +131,9 @@ pub struct CheckOptions {
     pub rom_sweep_max_deg: f64,
     /// Cell size of the machinability height fields, mm.
     pub machining_grid_mm: f64,
+    /// The mold cutters the shop has (reach and diameter for the
+    /// machinability check); the built-in catalog's by default.
+    pub cutters: Vec<crate::catalog::Cutter>,
 }
 
 impl Default for CheckOptions {
@@ -144,6 +147,9 @@ impl Default for CheckOptions {
             rom_tolerance_deg: 0.01,
             rom_sweep_max_deg: 90.0,
             machining_grid_mm: 0.2,
+            cutters: crate::catalog::load_builtin()
+                .map(|c| c.cutters.into_values().collect())
+                .unwrap_or_default(),
         }
     }
 }

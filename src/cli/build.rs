@@ -131,7 +131,7 @@ pub struct BuildArgs {
 /// Runs `modgen build`.
 pub fn run(args: BuildArgs) -> Result<(), CliError> {
     let (catalog, design) = args.design.resolve()?;
-    let opts = args.checks.options()?;
+    let opts = args.checks.options_with(&catalog)?;
     let (rates, quantity) = super::cost::cost_setup(&catalog, args.quantity)?;
     let loop_opts = args.gait.options(opts.clone(), &catalog);
     loop_opts
@@ -141,6 +141,9 @@ pub fn run(args: BuildArgs) -> Result<(), CliError> {
     let output = build(&design).map_err(|e| CliError::Failed(format!("geometry: {e}")))?;
     let output = output.checked(&opts).map_err(check_error)?;
     let output = output.with_gait(&loop_opts).map_err(loop_error)?;
+    let output = output
+        .with_toolpaths(&catalog, &crate::toolpath::ToolpathOptions::default())
+        .map_err(|e| CliError::Failed(format!("toolpaths: {e}")))?;
     let output = output
         .costed(&catalog.electronics, &rates, quantity)
         .map_err(|e| CliError::Input(e.to_string()))?;
@@ -218,6 +221,20 @@ pub fn run(args: BuildArgs) -> Result<(), CliError> {
         println!(
             "  cost: {:.2} USD per module, {:.2} per robot at {} modules ({:.2} of it parts); DFA index {:.3} (reports/cost.json, reports/bom.csv; `modgen cost` prints the table)",
             q.per_module_usd, q.per_robot_usd, q.quantity, q.parts_per_module_usd, c.assembly.dfa_index
+        );
+    }
+    if let Some(tp) = &output.toolpaths {
+        let total: f64 = tp.pieces.iter().map(|p| p.machining_time_s).sum();
+        let gouge = tp
+            .pieces
+            .iter()
+            .map(|p| p.verification.max_gouge_mm)
+            .fold(0.0, f64::max);
+        println!(
+            "  toolpaths: {} programs (molds/*.nc, molds/toolpaths.json), machining {:.1} min, largest simulated gouge {:.4} mm",
+            tp.pieces.len(),
+            total / 60.0,
+            gouge
         );
     }
     for w in &summary.warnings {

@@ -37,14 +37,11 @@ pub struct CheckFlags {
         allow_negative_numbers = true
     )]
     pub gait_angle: f64,
-    /// Usable length of cut of the mold cutter, mm.
-    #[arg(
-        long,
-        value_name = "MM",
-        default_value_t = 25.4,
-        allow_negative_numbers = true
-    )]
-    pub flute_length: f64,
+    /// The mold cutters the shop has, comma-separated catalog names (all
+    /// catalog cutters by default); machinability reads their reach and
+    /// diameter.
+    #[arg(long, value_name = "NAMES", value_delimiter = ',')]
+    pub cutters: Option<Vec<String>>,
     /// Exit with code 3 when any check fails (outputs are still written).
     #[arg(long)]
     pub strict: bool,
@@ -56,10 +53,41 @@ impl CheckFlags {
         let opts = CheckOptions {
             max_section_cm2: self.max_section,
             gait_angle_deg: self.gait_angle,
-            cutter_flute_length_mm: self.flute_length,
             ..CheckOptions::default()
         };
         opts.validate().map_err(check_error)?;
+        Ok(opts)
+    }
+
+    /// The check options with the cutters of `catalog` (a user's
+    /// `--catalog` included) that `--cutters` names.
+    pub fn options_with(
+        &self,
+        catalog: &crate::catalog::Catalog,
+    ) -> Result<CheckOptions, CliError> {
+        let mut opts = self.options()?;
+        opts.cutters = match &self.cutters {
+            None => catalog.cutters.values().cloned().collect(),
+            Some(names) => names
+                .iter()
+                .map(|n| {
+                    catalog.cutters.get(n.trim()).cloned().ok_or_else(|| {
+                        let known: Vec<&str> = catalog.cutters.keys().map(String::as_str).collect();
+                        CliError::Input(format!(
+                            "--cutters = {n}: allowed: catalog cutters {}",
+                            known.join(", ")
+                        ))
+                    })
+                })
+                .collect::<Result<_, _>>()?,
+        };
+        if opts.cutters.is_empty() {
+            return Err(CliError::Input(
+                "--cutters = (none): allowed: at least one catalog cutter".into(),
+            ));
+        }
+        // The molds stage reads one reach: the longest the shop has.
+        opts.cutter_flute_length_mm = opts.cutters.iter().map(|c| c.reach_mm).fold(0.0, f64::max);
         Ok(opts)
     }
 
@@ -87,7 +115,7 @@ pub(super) fn check_error(e: CheckError) -> CliError {
             let flag = match name {
                 "max_section_cm2" => "--max-section",
                 "gait_angle_deg" => "--gait-angle",
-                "cutter_flute_length_mm" => "--flute-length",
+                "cutter_flute_length_mm" => "--cutters (reach_mm)",
                 other => other,
             };
             CliError::Input(format!("{flag} = {value}: allowed: {allowed}"))
@@ -141,8 +169,8 @@ pub fn format_table(report: &CheckReport) -> String {
 
 /// Runs `modgen check`.
 pub fn run(args: CheckArgs) -> Result<(), CliError> {
-    let (_catalog, design) = args.design.resolve()?;
-    let opts = args.checks.options()?;
+    let (catalog, design) = args.design.resolve()?;
+    let opts = args.checks.options_with(&catalog)?;
     let parts = crate::parts::build_module(&design).map_err(|e| CliError::Failed(e.to_string()))?;
     let report = run_all(&design, &parts, &opts).map_err(check_error)?;
     if args.json {

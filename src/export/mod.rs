@@ -65,10 +65,27 @@ pub fn build_files(out: &BuildOutput) -> Result<Vec<OutputFile>, String> {
             mass: &out.mass,
             checks: out.checks.as_ref(),
             cost: out.cost.as_ref(),
-            gait: None,
+            gait: report_gait(out).as_ref(),
         })
         .map_err(|e| e.to_string())?,
     });
+    if let Some(tp) = &out.toolpaths {
+        for p in &tp.pieces {
+            files.push(OutputFile {
+                path: PathBuf::from("molds").join(format!("{}.nc", p.piece)),
+                bytes: p.program.clone().into_bytes(),
+            });
+        }
+        files.push(OutputFile {
+            path: PathBuf::from("molds/tools.tbl"),
+            bytes: tp.tool_table.clone().into_bytes(),
+        });
+        let text = serde_json::to_string_pretty(tp).map_err(|e| e.to_string())? + "\n";
+        files.push(OutputFile {
+            path: PathBuf::from("molds/toolpaths.json"),
+            bytes: text.into_bytes(),
+        });
+    }
     Ok(files)
 }
 
@@ -143,4 +160,32 @@ pub fn gait_files(hand_off: &crate::firmware::HandOff) -> Result<Vec<OutputFile>
             bytes: json.into_bytes(),
         },
     ])
+}
+
+/// The report's gait pages from the build's gait stage: every step's joint
+/// torques, with the servo's available joint torque drawn for the step's
+/// most loaded driven joint (the line the verdict judges it against).
+fn report_gait(out: &BuildOutput) -> Option<crate::report::GaitFigures> {
+    let stage = out.gait.as_ref()?;
+    let result = stage.result.as_ref()?;
+    let verdict = stage.verdict.as_ref()?;
+    let map = out
+        .checks
+        .as_ref()?
+        .linkage_map(crate::parts::JointAxis::Pitch)?;
+    let line = &verdict.actuator.line;
+    let available = |step: usize| {
+        let r = &result.steps.iter().find(|s| s.result.step == step)?.result;
+        let peak = |t: &Vec<f64>| t.iter().fold(0.0_f64, |a, x| a.max(x.abs()));
+        let j = (0..r.torque_nm.len())
+            .max_by(|&a, &b| peak(&r.torque_nm[a]).total_cmp(&peak(&r.torque_nm[b])))?;
+        Some(crate::verdict::actuator::available_joint_torque_nm(
+            r, j, map, line,
+        ))
+    };
+    Some(crate::report::gait_figures(
+        result,
+        &available,
+        Some(verdict.one_line()),
+    ))
 }

@@ -70,9 +70,9 @@ pub fn write_program(h: &ProgramHeader, ops: &[Operation]) -> String {
     let _ = writeln!(g, "G17 G21 G40 G49 G54 G80 G90 G94");
     let _ = writeln!(g, "G0 Z{}", num(h.safe_z));
     let mut current_tool = None;
-    for op in ops {
+    for (k, op) in ops.iter().enumerate() {
         let t = &op.tool;
-        let _ = writeln!(g, "({:?} with T{})", op.kind, t.number);
+        let _ = writeln!(g, "(operation {}: {:?} with T{})", k + 1, op.kind, t.number);
         if current_tool != Some(t.number) {
             if current_tool.is_some() {
                 let _ = writeln!(g, "M5");
@@ -126,7 +126,9 @@ pub fn tool_table(tools: &[Tool]) -> String {
 pub type ToolMoves = (u32, Vec<(Segment, f64)>);
 
 /// Reads a program of this module's dialect back into straight moves per
-/// tool change, starting from `start` (the position before the first move).
+/// operation (each starts at an `(operation N: ...)` comment; moves before
+/// the first are a group of tool 0), starting from `start` (the position
+/// before the first move).
 pub fn read_program(text: &str, start: [f64; 3]) -> Result<Vec<ToolMoves>, ToolpathError> {
     let mut out: Vec<ToolMoves> = Vec::new();
     let mut pos = start;
@@ -159,7 +161,10 @@ pub fn read_program(text: &str, start: [f64; 3]) -> Result<Vec<ToolMoves>, Toolp
                 "F" => feed = v,
                 "T" => {
                     tool = v as u32;
-                    out.push((tool, Vec::new()));
+                    match out.last_mut() {
+                        Some(g) if g.1.is_empty() => g.0 = tool,
+                        _ => out.push((tool, Vec::new())),
+                    }
                 }
                 "M" | "S" | "H" | "P" | "D" => {}
                 other => return Err(err(format!("unexpected word {other}{value}"))),

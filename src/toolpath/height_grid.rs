@@ -41,6 +41,14 @@ impl HeightGrid {
         }
     }
 
+    /// The same grid with no heights (its shape only).
+    pub fn clone_shape(&self) -> HeightGrid {
+        HeightGrid {
+            z: Vec::new(),
+            ..*self
+        }
+    }
+
     /// Centre of cell (i, j), mm.
     pub fn xy(&self, i: usize, j: usize) -> (f64, f64) {
         (

@@ -22,6 +22,7 @@
 pub mod cutter;
 pub mod drop_cutter;
 mod error;
+pub mod from_molds;
 pub mod gcode;
 pub mod height_grid;
 pub mod path;
@@ -37,6 +38,7 @@ pub mod waterline;
 
 pub use cutter::{CutterShape, Tool};
 pub use error::ToolpathError;
+pub use from_molds::pieces_from_molds;
 pub use plan::{plan_piece, PieceToolpaths};
 
 use crate::catalog::Catalog;

@@ -229,7 +229,7 @@ pub fn plan_piece(
     let start = [0.0, 0.0, clear.safe_z];
     let (sim, log) = simulate_program(&program, &tools, &target, 0.0, start)?;
     let verification = compare(&sim, &target, &mesh, &unreachable, limit, 0.0, &log);
-    let operations = summarise(&ops, &program, &tools, &target, m, start)?;
+    let operations = summarise(&ops, &log.removed_mm3, m, start);
     let machining_time_s = operations.iter().map(|o| o.time_s).sum();
     Ok(PieceToolpaths {
         piece: piece.name.clone(),
@@ -244,28 +244,19 @@ pub fn plan_piece(
     })
 }
 
-/// Per-operation figures; material removed by simulating the operations
-/// one after another.
+/// Per-operation figures, with the material each removed in the
+/// program's simulation.
 fn summarise(
     ops: &[Operation],
-    _program: &str,
-    _tools: &[Tool],
-    target: &HeightGrid,
+    removed_mm3: &[f64],
     m: &Machining,
     start: [f64; 3],
-) -> Result<Vec<OperationSummary>, ToolpathError> {
-    let mut stock = target.clone();
-    stock.z.iter_mut().for_each(|z| *z = 0.0);
-    let area = stock.cell_mm * stock.cell_mm;
+) -> Vec<OperationSummary> {
     let mut pos = start;
     let mut prev_tool = None;
     let mut out = Vec::new();
-    for o in ops {
+    for (k, o) in ops.iter().enumerate() {
         let t = path_time(pos, &o.moves, m.rapid_mm_per_min);
-        let before: f64 = stock.z.iter().sum();
-        let segs = super::gcode::segments(pos, &o.moves);
-        super::simulate::cut(&mut stock, &o.tool, &segs, &mut Default::default());
-        let after: f64 = stock.z.iter().sum();
         let change = if prev_tool != Some(o.tool.number) {
             m.tool_change_s
         } else {
@@ -282,13 +273,13 @@ fn summarise(
             feed_length_mm: t.feed_length_mm,
             rapid_length_mm: t.rapid_length_mm,
             time_s: t.feed_time_s + t.rapid_time_s + change,
-            removed_mm3: (before - after) * area,
+            removed_mm3: removed_mm3.get(k).copied().unwrap_or(0.0),
         });
         if let Some(last) = o.moves.last() {
             pos = last.to;
         }
     }
-    Ok(out)
+    out
 }
 
 /// The parts of each polyline whose points lie in `mask`'s cells.

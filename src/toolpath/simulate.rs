@@ -33,6 +33,8 @@ pub struct SimulationLog {
     pub rapid_collisions: usize,
     /// Deepest a rapid went into the stock, mm.
     pub worst_rapid_collision_mm: f64,
+    /// Material removed by each simulated operation, mm³.
+    pub removed_mm3: Vec<f64>,
 }
 
 /// Lowest height of the cutter's surface over (cx, cy) during the move, or
@@ -102,36 +104,78 @@ fn lowest_over(shape: CutterShape, r: f64, s: &Segment, cx: f64, cy: f64) -> Opt
 
 /// Cuts `stock` with `tool` along `segments`. Rapid moves do not cut; a
 /// rapid whose cutter dips below the stock is logged (more than 1 µm).
+/// Bands of rows are cut on the available cores (each band sees every
+/// move, so the result is the same as on one).
 pub fn cut(stock: &mut HeightGrid, tool: &Tool, segments: &[Segment], log: &mut SimulationLog) {
+    let threads = std::thread::available_parallelism()
+        .map_or(1, |n| n.get())
+        .clamp(1, 8);
+    let rows_per = stock.ny.div_ceil(threads).max(1);
+    let nx = stock.nx;
+    let geometry = stock.clone_shape();
+    let mut worst = vec![0.0f64; segments.len()];
+    std::thread::scope(|scope| {
+        let handles: Vec<_> = stock
+            .z
+            .chunks_mut(rows_per * nx)
+            .enumerate()
+            .map(|(band, rows)| {
+                let g = &geometry;
+                scope.spawn(move || cut_band(g, band * rows_per, rows, tool, segments))
+            })
+            .collect();
+        for h in handles {
+            let band_worst = h.join().expect("a simulation band does not panic");
+            for (w, b) in worst.iter_mut().zip(band_worst) {
+                *w = w.max(b);
+            }
+        }
+    });
+    for w in worst {
+        if w > 1e-3 {
+            log.rapid_collisions += 1;
+            log.worst_rapid_collision_mm = log.worst_rapid_collision_mm.max(w);
+        }
+    }
+}
+
+/// Cuts the rows from `j_first` held in `rows`; returns how deep each
+/// rapid went into them.
+fn cut_band(
+    g: &HeightGrid,
+    j_first: usize,
+    rows: &mut [f64],
+    tool: &Tool,
+    segments: &[Segment],
+) -> Vec<f64> {
     let r = tool.radius_mm;
-    for s in segments {
+    let nx = g.nx;
+    let j_last = j_first + rows.len() / nx - 1;
+    let mut worst = vec![0.0f64; segments.len()];
+    for (k, s) in segments.iter().enumerate() {
         let (xa, xb) = (s.from[0].min(s.to[0]) - r, s.from[0].max(s.to[0]) + r);
         let (ya, yb) = (s.from[1].min(s.to[1]) - r, s.from[1].max(s.to[1]) + r);
-        let (Some((i0, i1)), Some((j0, j1))) = (stock.span(0, xa, xb), stock.span(1, ya, yb))
-        else {
+        let (Some((i0, i1)), Some((j0, j1))) = (g.span(0, xa, xb), g.span(1, ya, yb)) else {
             continue;
         };
-        let mut worst = 0.0f64;
+        let (j0, j1) = (j0.max(j_first), j1.min(j_last));
         for j in j0..=j1 {
-            let cy = stock.y0 + j as f64 * stock.cell_mm;
-            let row = j * stock.nx;
+            let cy = g.y0 + j as f64 * g.cell_mm;
+            let row = (j - j_first) * nx;
             for i in i0..=i1 {
-                let cx = stock.x0 + i as f64 * stock.cell_mm;
+                let cx = g.x0 + i as f64 * g.cell_mm;
                 if let Some(z) = lowest_over(tool.shape, r, s, cx, cy) {
-                    let h = &mut stock.z[row + i];
+                    let h = &mut rows[row + i];
                     if s.rapid {
-                        worst = worst.max(*h - z);
+                        worst[k] = worst[k].max(*h - z);
                     } else if z < *h {
                         *h = z;
                     }
                 }
             }
         }
-        if s.rapid && worst > 1e-3 {
-            log.rapid_collisions += 1;
-            log.worst_rapid_collision_mm = log.worst_rapid_collision_mm.max(worst);
-        }
     }
+    worst
 }
 
 #[cfg(test)]

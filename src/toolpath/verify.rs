@@ -43,6 +43,7 @@ pub struct Verification {
 }
 
 /// Simulates `program` on a level stock shaped like `target` at `top_z`.
+/// The log's `removed_mm3` holds the material each operation removed.
 pub fn simulate_program(
     program: &str,
     tools: &[Tool],
@@ -65,7 +66,11 @@ pub fn simulate_program(
                 reason: format!("tool T{number} is not in the tool table"),
             })?;
         let segs: Vec<Segment> = moves.iter().map(|(s, _)| *s).collect();
+        let before: f64 = stock.z.iter().sum();
         cut(&mut stock, tool, &segs, &mut log);
+        let after: f64 = stock.z.iter().sum();
+        log.removed_mm3
+            .push((before - after) * stock.cell_mm * stock.cell_mm);
     }
     Ok((stock, log))
 }

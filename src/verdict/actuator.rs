@@ -143,6 +143,27 @@ pub fn servo_samples(r: &StepResult, j: usize, map: &LinkageMap) -> Vec<ServoSam
         .collect()
 }
 
+/// The joint torque the servo line allows at each sample of local joint `j`
+/// of a step, N·m: the derated line at the sample's shaft speed, carried
+/// back through the push-rod ratio (τ_joint = τ_servo · r(θ)). Zero where
+/// the rod does not reach. The report draws it beside the joint's torque.
+pub fn available_joint_torque_nm(
+    r: &StepResult,
+    j: usize,
+    map: &LinkageMap,
+    line: &ServoLine,
+) -> Vec<f64> {
+    (0..r.time_s.len())
+        .map(|m| {
+            let theta = r.theta_rad[j][m];
+            match map.ratio(theta.to_degrees()).filter(|x| x.abs() > 1e-12) {
+                Some(k) => line.available_torque_nm(r.theta_dot_rad_s[j][m] * k) * k.abs(),
+                None => 0.0,
+            }
+        })
+        .collect()
+}
+
 /// The sample where a margin is smallest: demand, available, their ratio.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Binding {
