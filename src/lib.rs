@@ -22,6 +22,7 @@
 //! | toolpaths | [`toolpath`] | mold pieces, cutter catalog | RS-274 programs, times, simulated gouge and leftover |
 //! | cost | [`cost`] | design, parts, catalog rates and board parts, molds and machining times when given | [`cost::CostReport`]: BOM, cost per module and robot by quantity, DFA index |
 //! | report | [`report`] | design, parts, mass, checks, cost, gait when run | the PDF design report |
+//! | sweeps | [`sweep`] | a design grid | every design's loop result, Pareto set, CSV, SVG |
 //! | exports | [`export`] | everything above | STL, JSON, URDF, CSV, PDF, written atomically |
 //!
 //! [`pipeline`] runs the stages in order for `modgen build`; [`cli`] holds the
@@ -47,5 +48,6 @@ pub mod molds;
 pub mod parts;
 pub mod pipeline;
 pub mod report;
+pub mod sweep;
 pub mod toolpath;
 pub mod verdict;

@@ -111,7 +111,7 @@ fn the_travelling_wave_reaches_the_tail_first_and_the_head_last() {
     assert_eq!(arrivals[..3], [0, 0, 0]);
     for (k, &arrival) in arrivals.iter().enumerate().skip(3) {
         assert_eq!(
-            arrivals[k],
+            arrival,
             (k - 2) * h.cycle.ticks_per_step,
             "module {}",
             k + 1

@@ -92,6 +92,15 @@ impl DesignFlags {
     /// Loads the catalog and resolves the design: defaults, then the design
     /// file, then the flags.
     pub fn resolve(&self) -> Result<(Catalog, ResolvedDesign), DesignError> {
+        let (catalog, input) = self.input()?;
+        let design = resolve(&input, &catalog)?;
+        Ok((catalog, design))
+    }
+
+    /// Loads the catalog and layers the design input (defaults, the design
+    /// file, the flags) without resolving it: a sweep resolves it once per
+    /// design with the grid's servo, battery and material.
+    pub fn input(&self) -> Result<(Catalog, DesignInput), DesignError> {
         let catalog = load_with_user_file(self.catalog.as_deref())?;
         let mut input = DesignInput::default();
         if let Some(path) = &self.design {
@@ -102,8 +111,6 @@ impl DesignFlags {
             })?;
             input = DesignInput::from_toml(&text, &shown)?;
         }
-        let input = input.overridden_by(&self.as_input());
-        let design = resolve(&input, &catalog)?;
-        Ok((catalog, design))
+        Ok((catalog, input.overridden_by(&self.as_input())))
     }
 }

@@ -12,6 +12,7 @@ pub mod check;
 mod cost;
 mod design_flags;
 mod gait;
+mod sweep;
 
 pub use design_flags::DesignFlags;
 pub use gait::{parse_controls, parse_mass_feed};
@@ -41,6 +42,9 @@ pub enum Command {
     Cost(cost::CostArgs),
     /// Optimise (or evaluate) the rectilinear gait: torques, effort, speed.
     Gait(gait::GaitArgs),
+    /// Sweep a grid of designs (servos, batteries, materials, gait angles,
+    /// step times): the loop for each, the Pareto set, CSV and plot.
+    Sweep(sweep::SweepArgs),
 }
 
 /// A failure with its exit code; the message is printed once, prefixed
@@ -97,6 +101,7 @@ pub fn run(cli: Cli) -> i32 {
         Command::Check(args) => check::run(args),
         Command::Cost(args) => cost::run(args),
         Command::Gait(args) => gait::run(args),
+        Command::Sweep(args) => sweep::run(args),
     };
     match result {
         Ok(()) => 0,
