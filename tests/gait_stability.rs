@@ -163,7 +163,8 @@ fn controls_written_with_four_decimals_are_accepted_and_snapped() {
         file
     };
     let exact = write("exact.json", 45f64.to_radians());
-    let rounded = write("rounded.json", 0.7854);
+    // 45° written with four decimals, as a user's file would hold it.
+    let rounded = write("rounded.json", (45f64.to_radians() * 1e4).round() / 1e4);
     let run = |f: &PathBuf| {
         modgen(&[
             "--json",

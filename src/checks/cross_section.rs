@@ -9,7 +9,7 @@
 //! interval whose ends move linearly, so the length of the union of the
 //! intervals is linear in y (piecewise, where edges cross) and its midpoint
 //! value times the slab width is the slab's area. Slabs are split to at
-//! most [`MAX_SLAB_MM`] so crossings inside a slab cost at most a sliver.
+//! most `MAX_SLAB_MM` so crossings inside a slab cost at most a sliver.
 
 use super::{Bound, CheckError, CheckOptions, CheckResult};
 use crate::geometry::{cylinder_between, Axis, GeometryError, Mesh};
@@ -18,8 +18,6 @@ use serde::Serialize;
 
 /// Widest slab, mm, before it is split.
 const MAX_SLAB_MM: f64 = 0.25;
-/// Facets of the rod envelopes (projection only).
-
 /// A silhouette's area and extent on the y-z plane.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Silhouette {

@@ -131,7 +131,7 @@ impl CostRates {
             ("roughing_cm3_per_min", self.roughing_cm3_per_min),
             ("finishing_cm2_per_min", self.finishing_cm2_per_min),
         ] {
-            if !(v > 0.0) {
+            if v.is_nan() || v <= 0.0 {
                 return Err(CostError::BadRate {
                     name,
                     value: v,

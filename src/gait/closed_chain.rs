@@ -19,12 +19,15 @@
 //! The equations are written once, as the residual r(x) = A x − b, generic
 //! over [`Real`]; A and b are read off r in plain numbers, and the gradient
 //! uses ∂r/∂p at fixed x with dual numbers (see [`super::gradient`]).
+// Index loops: link i indexes the forward and adjoint arrays together.
+#![allow(clippy::needless_range_loop)]
 
 use super::dual::Real;
 use super::kinematics::{Kin, KinBar};
 use super::lu::{Lu, MAX_N};
 use super::steps::Mechanism;
 use super::{LinkParams, GRAVITY_M_S2};
+use std::cmp::Ordering;
 
 /// Sliding speeds below this count as at rest (m/s), per the spec.
 pub const REST_SPEED_M_S: f64 = 1e-12;
@@ -218,7 +221,11 @@ impl ClosedChain {
             - half * ck * (uf[last][1] + ug[last][1])
             - inertia * kin.alpha[last];
         let mv_part = 2.0 * half * (sk * vx + ck);
-        if !(mv_part.abs() > 1e-14 * half) {
+        // NaN takes the None branch too.
+        if !matches!(
+            mv_part.abs().partial_cmp(&(1e-14 * half)),
+            Some(Ordering::Greater)
+        ) {
             return None;
         }
         let normal = -mu_part / mv_part;
@@ -277,9 +284,7 @@ impl ClosedChain {
             let fi = self.force_index(i + 1);
             uf[i] = [x[fi] - normal * vx, x[fi + 1] + normal];
         }
-        for i in 0..k {
-            ug[i] = uf[i + 1];
-        }
+        ug[..k].copy_from_slice(&uf[1..k + 1]);
         let mut ufb = [[0.0; 2]; 5];
         let mut ugb = [[0.0; 2]; 5];
         let mut nb = normal_bar;

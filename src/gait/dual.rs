@@ -6,6 +6,9 @@
 //! A `Dual` carries a value and its gradient with respect to up to
 //! [`MAX_PARAMS`] parameters; every operation applies the chain rule
 //! (Nocedal & Wright, *Numerical Optimization*, 2nd ed., §8.2, forward mode).
+// Index loops: each derivative component q is combined across several
+// operands by the same index, as in the chain rule written out.
+#![allow(clippy::needless_range_loop)]
 
 use std::ops::{Add, Div, Mul, Neg, Sub};
 

@@ -10,6 +10,7 @@ use super::step_model::{StepModel, StepResult};
 use super::steps::{gait_steps, Mechanism, StepPlan};
 use super::GaitParams;
 use serde::Serialize;
+use std::cmp::Ordering;
 
 /// How step 1 is actuated.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -317,7 +318,9 @@ fn check_ends(
             (6, plan.end_rad[j], "end"),
         ];
         for (k, want, which) in ends {
-            if !((row[k] - want).abs() <= BOUNDARY_TOL_RAD) {
+            // A NaN row end is rejected too.
+            let within = (row[k] - want).abs().partial_cmp(&BOUNDARY_TOL_RAD);
+            if !matches!(within, Some(Ordering::Less | Ordering::Equal)) {
                 return Err(GaitError::Controls {
                     location: at(&format!(".controls[{j}][{k}]")),
                     reason: format!(

@@ -21,6 +21,9 @@
 //! numbers.
 //!
 //! [`ClosedChain::residual_adjoint`]: super::closed_chain::ClosedChain::residual_adjoint
+// Index loops: the adjoint sweep indexes the parameter q across the
+// gradient and the per-sample derivative arrays together.
+#![allow(clippy::needless_range_loop)]
 
 use super::constraints::ConstraintKind;
 use super::dual::MAX_PARAMS;

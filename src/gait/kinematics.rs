@@ -16,6 +16,7 @@
 
 use super::dual::Real;
 use super::steps::Mechanism;
+use std::cmp::Ordering;
 
 /// Most moving rigid links of any mechanism.
 pub const MAX_LINKS: usize = 4;
@@ -107,7 +108,8 @@ pub fn kinematics<S: Real>(
             sa = sa + sin_phi[i] * omega[i] * omega[i] - cos_phi[i] * alpha[i];
         }
         asin_arg = -s.val();
-        if !(asin_arg.abs() < 1.0) {
+        // NaN is out of the domain too.
+        if asin_arg.abs().partial_cmp(&1.0) != Some(Ordering::Less) {
             return Err(AsinDomain { argument: asin_arg });
         }
         let sk = -s;

@@ -5,6 +5,9 @@
 //! ([`super::closed_chain::ClosedChain::solve_structured`], far cheaper);
 //! this general solver ([`super::closed_chain::ClosedChain::solve`]) is the
 //! reference it is checked against.
+// Index loops: the elimination reads and writes several rows and columns
+// of the same matrix by index, as the textbook algorithm does.
+#![allow(clippy::needless_range_loop)]
 
 /// Largest system size (M3: 14 unknowns).
 pub const MAX_N: usize = 14;
@@ -67,7 +70,9 @@ impl Lu {
                     piv = i;
                 }
             }
-            if !(a[piv][k].abs() > 1e-14 * scale) {
+            // A NaN pivot counts as singular.
+            let pivot = a[piv][k].abs().partial_cmp(&(1e-14 * scale));
+            if pivot != Some(std::cmp::Ordering::Greater) {
                 return false;
             }
             a.swap(k, piv);

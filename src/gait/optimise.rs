@@ -338,6 +338,9 @@ struct Counts {
 /// One augmented-Lagrangian run on `stage` from `p` and the `multipliers`
 /// (λ, ρ) left by the previous stage; every iterate is judged under the
 /// true model `judge` and kept in `best` if better.
+// The optimiser's state threaded through one stage (multipliers, best
+// point, counters); bundling it would only move the names.
+#[allow(clippy::too_many_arguments)]
 fn augmented_lagrangian(
     stage: &StepModel,
     judge: &StepModel,

@@ -4,6 +4,9 @@
 //!
 //! Parameters p are the free control points C1–C3 of each driven joint,
 //! joint-major: p = [C1¹, C2¹, C3¹, C1², …] (rad).
+// Index loops: joint j indexes the time series of several quantities
+// together.
+#![allow(clippy::needless_range_loop)]
 
 use super::bspline::{self, Basis, CONTROL_COUNT, FIRST_FREE, FREE_COUNT};
 use super::closed_chain::{sliding_sign, ClosedChain};
@@ -90,11 +93,11 @@ pub struct StepResult {
     pub effort_n2m2s: Option<f64>,
     /// Sample times, s.
     pub time_s: Vec<f64>,
-    /// Local joint angles [joint][sample], rad.
+    /// Local joint angles `[joint][sample]`, rad.
     pub theta_rad: Vec<Vec<f64>>,
-    /// Local joint speeds [joint][sample], rad/s.
+    /// Local joint speeds `[joint][sample]`, rad/s.
     pub theta_dot_rad_s: Vec<Vec<f64>>,
-    /// Driven joint torques [joint][sample], N·m.
+    /// Driven joint torques `[joint][sample]`, N·m.
     pub torque_nm: Vec<Vec<f64>>,
     /// Normal force at the sliding contact per sample, N (empty if open).
     pub normal_force_n: Vec<f64>,

@@ -2,6 +2,9 @@
 //! dynamics, closed-chain residuals, symmetry, static hand calculations,
 //! gradients against finite differences, the optimiser and the reference
 //! case's expected behaviour.
+// Index loops: the finite-difference checks index parameters and
+// outputs together.
+#![allow(clippy::needless_range_loop)]
 
 use super::closed_chain::{sliding_sign, ClosedChain};
 use super::kinematics::kinematics;
@@ -917,7 +920,7 @@ fn a_base_at_the_edge_of_tipping_has_zero_margin_and_needs_the_reserve() {
     assert!(edge.abs() < 1e-12, "margin at the edge {edge}");
     assert!(flagged, "zero margin leaves no reserve");
     let holds = tau1 / (0.9 * 2.0 * mg) - 0.5 * l;
-    assert!(tips(holds * 1.001).1 == false && tips(holds * 0.999).1);
+    assert!(!tips(holds * 1.001).1 && tips(holds * 0.999).1);
 }
 
 #[test]

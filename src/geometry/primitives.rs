@@ -61,7 +61,7 @@ impl Axis {
 }
 
 /// Facet count for a circle of `radius_mm` so the chord gap stays under
-/// [`CHORD_TOLERANCE_MM`]; a multiple of four (so the circle's extreme points
+/// `CHORD_TOLERANCE_MM`; a multiple of four (so the circle's extreme points
 /// along the profile axes are vertices), between 16 and 128.
 pub fn segments_for_radius(radius_mm: f64) -> usize {
     let ratio =

@@ -59,7 +59,7 @@ pub fn measure_solid(mesh: &Mesh) -> SolidReport {
     }
 }
 
-/// [`measure_solid`] as a pass/fail naming the first failed property.
+/// `measure_solid` as a pass/fail naming the first failed property.
 pub fn check_solid(name: &str, mesh: &Mesh) -> Result<SolidReport, GeometryError> {
     let r = measure_solid(mesh);
     let detail = if r.triangles == 0 {

@@ -86,6 +86,8 @@ pub(super) fn horns(l: &Layout, _d: &ResolvedDesign) -> Result<Vec<Horn>, Geomet
     .collect()
 }
 
+// One placed component: each argument is one of its independent facts.
+#[allow(clippy::too_many_arguments)]
 fn component(
     name: &str,
     catalog_name: &str,
@@ -172,6 +174,9 @@ pub(super) fn place(l: &Layout, d: &ResolvedDesign) -> Result<Vec<PlacedComponen
     ])
 }
 
+// One push-rod between a servo horn and its lever: each argument is one
+// end or carrier of the rod.
+#[allow(clippy::too_many_arguments)]
 fn rod(
     axis: JointAxis,
     servo: &str,

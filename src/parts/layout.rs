@@ -27,7 +27,7 @@
 
 use crate::design::{DesignError, ResolvedDesign};
 
-/// Horn arm thickness, mm (typical micro-servo horn) [estimate].
+/// Horn arm thickness, mm (typical micro-servo horn) \[estimate\].
 pub const HORN_THICKNESS_MM: f64 = 1.5;
 /// Ball-link centre below the horn's underside, mm (3/16 in ball on a
 /// screw through the horn) [estimate].
@@ -64,7 +64,7 @@ const LEVER_GAP_MM: f64 = 0.5;
 /// Longest horn arm allowed, mm. A micro servo's own long arm reaches
 /// 14-15 mm to its outer hole (shared/reference/components.md); beyond that
 /// the horn is a crank screwed to the round horn, which stiffness and the
-/// spline's torque limit keep short [estimate].
+/// spline's torque limit keep short \[estimate\].
 pub const MAX_HORN_RADIUS_MM: f64 = 25.0;
 
 /// An axis-aligned box given by its ranges, mm.

@@ -61,7 +61,7 @@ pub fn loop_options(gait_angle_deg: f64, step_time_s: f64, opts: &SweepOptions) 
             samples: opts.samples,
             ..GaitSettings::default()
         }),
-        verdict: opts.verdict.clone(),
+        verdict: opts.verdict,
         fixes: None,
     }
 }

@@ -66,7 +66,8 @@ fn crossing(cl: &ClSurface, a: [f64; 2], b: [f64; 2], za: f64, level: f64) -> [f
 pub fn waterlines(cl: &ClSurface, grid: &ClGrid, dz: f64) -> Vec<Vec<[f64; 3]>> {
     let lo = grid.z.iter().copied().fold(f64::INFINITY, f64::min);
     let hi = grid.z.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-    if !(hi - lo > dz) {
+    // NaN heights give no levels.
+    if (hi - lo).partial_cmp(&dz) != Some(std::cmp::Ordering::Greater) {
         return Vec::new();
     }
     let spaced_levels = spaced(lo, hi, dz);
