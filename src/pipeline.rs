@@ -42,6 +42,10 @@ pub struct BuildOutput {
     /// The CNC programs of the mold pieces, once planned
     /// ([`BuildOutput::with_toolpaths`]).
     pub toolpaths: Option<crate::toolpath::ToolpathSet>,
+    /// The firmware hand-off of the optimised gait: the cycle at the servo
+    /// tick and each module's servo command table, once made
+    /// ([`BuildOutput::with_firmware`]).
+    pub firmware: Option<crate::firmware::HandOff>,
 }
 
 /// The gait settings of the loop (the gait angle is the checks' one,
@@ -312,6 +316,22 @@ impl BuildOutput {
         Ok(self)
     }
 
+    /// Makes the firmware hand-off (cycle trajectory and servo command
+    /// table at the 20 ms servo frame) of the gait this build ran; nothing
+    /// when the gait did not run.
+    pub fn with_firmware(mut self) -> Result<Self, crate::firmware::FirmwareError> {
+        let gait = self.gait.as_ref().and_then(|g| g.result.as_ref());
+        self.firmware = match gait {
+            Some(g) => Some(crate::firmware::hand_off(
+                &self,
+                g,
+                crate::firmware::SERVO_FRAME_S,
+            )?),
+            None => None,
+        };
+        Ok(self)
+    }
+
     /// Runs the gait stage (see [`BuildOutput::gait_stage`]) and keeps it.
     pub fn with_gait(mut self, opts: &LoopOptions) -> Result<Self, LoopError> {
         self.gait = self.gait_stage(opts)?;
@@ -528,5 +548,6 @@ pub fn build(design: &ResolvedDesign) -> Result<BuildOutput, GeometryError> {
         gait: None,
         molds: None,
         toolpaths: None,
+        firmware: None,
     })
 }

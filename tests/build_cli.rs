@@ -87,7 +87,9 @@ fn reference_meets_the_envelope_targets() {
     assert!(module > 3.0 * 0.015, "module mass {module}");
     // Four STLs, mass.json, robot.urdf, checks.json, gait.json; bom.csv,
     // bom.json, cost.json and report.pdf.
-    assert_eq!(doc["written"].as_array().unwrap().len(), 12);
+    // ... and the gait hand-off: gait_trajectory.csv/.json and the
+    // firmware's servo_table.csv, gait_table.h, firmware.json.
+    assert_eq!(doc["written"].as_array().unwrap().len(), 17);
     assert!(
         doc["checks"].as_array().unwrap().len() > 20,
         "the checks are part of the build output"

@@ -23,9 +23,14 @@ fn reference_with_trajectory(name: &str) -> PathBuf {
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
+    // `modgen build` wrote the hand-off of its own gait: the same bytes as
+    // the library's hand-off of the reference gait.
     let (build, gait) = reference();
     let files = modgen::export::gait_files(&hand_off(build, gait, SERVO_FRAME_S).unwrap()).unwrap();
-    modgen::export::write_atomically(&dir, &files).unwrap();
+    for f in &files {
+        let written = std::fs::read(dir.join(&f.path)).unwrap();
+        assert!(written == f.bytes, "{} differs", f.path.display());
+    }
     dir
 }
 

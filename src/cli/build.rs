@@ -142,6 +142,9 @@ pub fn run(args: BuildArgs) -> Result<(), CliError> {
     let output = output.checked(&opts).map_err(check_error)?;
     let output = output.with_gait(&loop_opts).map_err(loop_error)?;
     let output = output
+        .with_firmware()
+        .map_err(|e| CliError::Failed(format!("firmware: {e}")))?;
+    let output = output
         .with_toolpaths(&catalog, &crate::toolpath::ToolpathOptions::default())
         .map_err(|e| CliError::Failed(format!("toolpaths: {e}")))?;
     let output = output

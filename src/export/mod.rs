@@ -54,6 +54,9 @@ pub fn build_files(out: &BuildOutput) -> Result<Vec<OutputFile>, String> {
             bytes: text.into_bytes(),
         });
     }
+    if let Some(hand_off) = &out.firmware {
+        files.extend(gait_files(hand_off)?);
+    }
     if let Some(cost) = &out.cost {
         files.extend(cost_files(cost)?);
     }
