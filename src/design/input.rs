@@ -46,6 +46,13 @@ pub struct DesignInput {
     /// second shot (a release sleeve of that wall), so the joint flexes free
     /// after curing, mm. 0 casts the cross against the bores.
     pub pin_interface_clearance_mm: Option<f64>,
+    /// Lighten the casing halves (side pockets beside the servos, windows
+    /// through the side walls beside them and through the pocket floors),
+    /// default true.
+    pub lightening: Option<bool>,
+    /// Rib and ledge width lightening leaves between a lightening cut and a
+    /// pocket or face, mm (default: the wall; at least the cutter diameter).
+    pub lightening_margin_mm: Option<f64>,
 }
 
 /// The reference module's inputs (shared/spec/module.md).
@@ -143,7 +150,9 @@ impl DesignInput {
             max_width_mm,
             mold_margin_mm,
             shrinkage_percent,
-            pin_interface_clearance_mm
+            pin_interface_clearance_mm,
+            lightening,
+            lightening_margin_mm
         )
     }
 }
@@ -234,7 +243,8 @@ mod tests {
             "servo = \"a\"\nbattery = \"b\"\nboard = \"c\"\nswitch = \"d\"\nmaterial = \"e\"\ntooling_material = \"f\"\n\
              modules = 3\ncomponent_clearance_mm = 1.0\nwall_mm = 2.0\ncutter_diameter_mm = 3.0\njoint_gap_mm = 4.0\n\
              pin_diameter_mm = 5.0\nbore_clearance_mm = 6.0\njoint_range_deg = 7.0\nmax_width_mm = 8.0\n\
-             mold_margin_mm = 9.0\nshrinkage_percent = 0.5\npin_interface_clearance_mm = 0.1\n",
+             mold_margin_mm = 9.0\nshrinkage_percent = 0.5\npin_interface_clearance_mm = 0.1\n\
+             lightening = false\nlightening_margin_mm = 4.0\n",
         )
         .unwrap();
         let v = serde_json::to_value(&full).unwrap();

@@ -48,6 +48,11 @@ pub struct ResolvedDesign {
     /// Pin-to-bore radial clearance held by a release sleeve during the
     /// second shot, mm (0: the cross is cast against the bores).
     pub pin_interface_clearance_mm: f64,
+    /// Whether the casing halves are lightened (see `parts::layout`).
+    pub lightening: bool,
+    /// Rib and ledge width the lightening cuts leave, mm (at least the
+    /// cutter diameter).
+    pub lightening_margin_mm: f64,
 }
 
 /// One module's purchased hardware: role, catalog name, quantity. The
@@ -241,7 +246,10 @@ pub fn resolve(input: &DesignInput, catalog: &Catalog) -> Result<ResolvedDesign,
             format!("allowed: 0 (cast against the bores) to the bore clearance {bore_clearance_mm} mm (the cast pins then have the designed diameter)"),
         ));
     }
+    let lightening_margin_mm = lightening_margin(input, wall, cutter)?;
     let design = ResolvedDesign {
+        lightening: input.lightening.unwrap_or(true),
+        lightening_margin_mm,
         mold_margin_mm,
         shrinkage_percent,
         pin_interface_clearance_mm,
@@ -296,6 +304,21 @@ pub fn resolve(input: &DesignInput, catalog: &Catalog) -> Result<ResolvedDesign,
     };
     crate::parts::check_layout_fits(&design)?;
     Ok(design)
+}
+
+/// The lightening margin: the design's, or the wall by default. Every rib
+/// and ledge it leaves is a wall of the part, so it is at least the cutter
+/// diameter (the mold mill cannot cut a thinner slot).
+fn lightening_margin(input: &DesignInput, wall: f64, cutter: f64) -> Result<f64, DesignError> {
+    let m = input.lightening_margin_mm.unwrap_or(wall);
+    if !(m.is_finite() && m >= cutter && m <= 20.0) {
+        return Err(DesignError::bad(
+            "lightening_margin_mm",
+            m,
+            format!("allowed: at least the cutter diameter ({cutter} mm) and at most 20 mm"),
+        ));
+    }
+    Ok(m)
 }
 
 #[cfg(test)]

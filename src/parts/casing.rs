@@ -1,7 +1,7 @@
 //! The two casing halves, built like a drawing: body block, then one
 //! feature per line. Dimensions come from the [`Layout`].
 
-use super::layout::{BoxPlan, HolePlan, Layout, ServoPlan};
+use super::layout::{BoxPlan, HolePlan, Layout, LighteningCut, ServoPlan};
 use super::model::{Feature, FeatureKind, Part, PartKind, PartingDirection};
 use crate::design::ResolvedDesign;
 use crate::geometry::{
@@ -159,6 +159,19 @@ fn servo_features(prefix: &str, s: &ServoPlan, l: &Layout) -> Vec<Feature> {
     ]
 }
 
+/// The lightening cuts as solids, and their Molded features.
+fn lightening(cuts: &[LighteningCut]) -> Result<(Vec<Mesh>, Vec<Feature>), GeometryError> {
+    let solids = cuts
+        .iter()
+        .map(|k| block(&k.cut))
+        .collect::<Result<_, _>>()?;
+    let features = cuts
+        .iter()
+        .map(|k| feature(&k.name, FeatureKind::Molded, aabb(&k.cut), None))
+        .collect();
+    Ok((solids, features))
+}
+
 fn stage1_parting(l: &Layout) -> PartingDirection {
     // The plane through the pitch axis splits casing 1's lugs and yaw
     // bracket through their middle; casing 2's lugs lie either side of it.
@@ -212,6 +225,8 @@ pub(super) fn casing_1(l: &Layout, d: &ResolvedDesign) -> Result<Part, GeometryE
     for (_, h) in &holes {
         cuts.push(hole(h)?);
     }
+    let (light, light_features) = lightening(&l.lightening_1)?;
+    cuts.extend(light);
     let mesh = difference_all(&solid, &cuts)?;
     let mut features = vec![bore_feature("pitch_pin_bores", Axis::Y, l)];
     features.extend(holes.iter().map(|(name, h)| drilled(name, h)));
@@ -222,6 +237,7 @@ pub(super) fn casing_1(l: &Layout, d: &ResolvedDesign) -> Result<Part, GeometryE
         aabb(&pocket(&l.battery, l)),
         None,
     ));
+    features.extend(light_features);
     Ok(Part {
         kind: PartKind::Casing1,
         mesh,
@@ -264,6 +280,8 @@ pub(super) fn casing_2(l: &Layout, d: &ResolvedDesign) -> Result<Part, GeometryE
     for (_, h) in &holes {
         cuts.push(hole(h)?);
     }
+    let (light, light_features) = lightening(&l.lightening_2)?;
+    cuts.extend(light);
     let mesh = difference_all(&solid, &cuts)?;
     // The gap between the two lugs opens towards -x only: the split core
     // that forms the bores fills it and pulls out along -x.
@@ -305,6 +323,7 @@ pub(super) fn casing_2(l: &Layout, d: &ResolvedDesign) -> Result<Part, GeometryE
         aabb(&pocket(&l.switch, l)),
         None,
     ));
+    features.extend(light_features);
     Ok(Part {
         kind: PartKind::Casing2,
         mesh,

@@ -212,6 +212,114 @@ pub struct Layout {
     pub align_z: f64,
     /// Joint range the linkages and yoke are sized for, degrees.
     pub sized_range_deg: f64,
+    /// Lightening cuts of casing 1 (empty with lightening off).
+    pub lightening_1: Vec<LighteningCut>,
+    /// Lightening cuts of casing 2.
+    pub lightening_2: Vec<LighteningCut>,
+}
+
+/// One lightening cut: a box of material removed, open along the pull
+/// (to +z, or through the floor), so the casing's two-piece mold forms it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LighteningCut {
+    /// Feature name, e.g. `pitch_side_pocket`.
+    pub name: String,
+    /// The box removed.
+    pub cut: BoxPlan,
+}
+
+/// What the lightening of one casing half needs to know.
+struct LighteningSite<'a> {
+    /// Feature name prefix (`pitch`, `yaw`).
+    prefix: &'a str,
+    /// The servo the half carries.
+    servo: &'a ServoPlan,
+    /// The servo pocket's x range, ears included.
+    servo_x: [f64; 2],
+    /// The other component pockets (main boxes, clearance included).
+    pockets: Vec<(&'a str, BoxPlan)>,
+}
+
+/// The lightening cuts of one casing half. Every cut leaves at least
+/// `m` (the lightening margin, at least the cutter diameter) to any pocket
+/// and every rib or ledge it leaves is `m` wide:
+/// - a side pocket beside the servo on its horn side, from the floor up and
+///   open to the top: the block there only carried the horn recess floor;
+///   a rib of `m` stays between it and the servo pocket;
+/// - a window through the outer wall beside that side pocket, open to the
+///   top, above a lip of `m` over the floor, `m` short of each end wall;
+/// - a window through the wall on the servo's other side above its ears
+///   (the ears, screwed down, hold the servo; the wall below them locates it);
+/// - a window through the floor under each pocket, leaving a ledge of `m`.
+///
+/// Each cut is open to +z or through the floor along z: the stage-1 mold
+/// halves form it as they form the pockets. A cut narrower than the cutter
+/// (a narrow pocket's floor window) is left out.
+fn lightening_cuts(l: &Layout, site: &LighteningSite, m: f64, cutter: f64) -> Vec<LighteningCut> {
+    let s = site.servo;
+    let c = l.clearance;
+    let (w_in, w) = (0.5 * l.width_in, 0.5 * l.width);
+    let floor_top = l.z[0] + l.wall;
+    let top = l.z[1] + 1.0;
+    let horn = s.horn_dir;
+    let servo_pocket = s.body.grown(c);
+    // y ranges on the horn side (+horn) and the other side, as sorted pairs.
+    let side = |from_center: f64, to: f64| sorted(horn * from_center, horn * to);
+    let rib_edge = if horn > 0.0 {
+        servo_pocket.y[1] + m
+    } else {
+        -(servo_pocket.y[0] - m)
+    };
+    let mut cuts = vec![
+        (
+            "side_pocket",
+            BoxPlan {
+                x: site.servo_x,
+                y: side(rib_edge, w_in),
+                z: [floor_top, top],
+            },
+        ),
+        (
+            "side_window",
+            BoxPlan {
+                x: [site.servo_x[0] + m, site.servo_x[1] - m],
+                y: side(w_in - 0.5, w + 1.0),
+                z: [floor_top + m, top],
+            },
+        ),
+        (
+            "wall_window",
+            BoxPlan {
+                x: [servo_pocket.x[0] + m, servo_pocket.x[1] - m],
+                y: side(-(w_in - 0.5), -(w + 1.0)),
+                z: [s.ears[0].z[0], top],
+            },
+        ),
+    ];
+    let floor = |p: &BoxPlan| BoxPlan {
+        x: [p.x[0] + m, p.x[1] - m],
+        y: [p.y[0] + m, p.y[1] - m],
+        z: [l.z[0] - 1.0, floor_top + 1.0],
+    };
+    cuts.push(("servo_floor_window", floor(&servo_pocket)));
+    let mut named: Vec<LighteningCut> = cuts
+        .into_iter()
+        .map(|(n, b)| LighteningCut {
+            name: format!("{}_{n}", site.prefix),
+            cut: b,
+        })
+        .collect();
+    for (n, p) in &site.pockets {
+        named.push(LighteningCut {
+            name: format!("{n}_floor_window"),
+            cut: floor(&p.grown(c)),
+        });
+    }
+    named.retain(|k| {
+        let b = &k.cut;
+        b.x[1] - b.x[0] >= cutter && b.y[1] - b.y[0] >= cutter && b.z[1] > b.z[0]
+    });
+    named
 }
 
 /// Smallest distance from the joint centre to a casing body end face so
@@ -697,7 +805,7 @@ pub fn layout(d: &ResolvedDesign) -> Layout {
         depth: -(stud_block - 0.5),
         diameter: TAP_DRILL_0_80_MM,
     };
-    Layout {
+    let mut l = Layout {
         clearance: c,
         wall: t,
         pin_r,
@@ -735,7 +843,31 @@ pub fn layout(d: &ResolvedDesign) -> Layout {
         socket,
         align_z: 0.5 * (z_bot + z_top),
         sized_range_deg: max_deg,
+        lightening_1: Vec::new(),
+        lightening_2: Vec::new(),
+    };
+    if d.lightening {
+        let (m, cutter) = (d.lightening_margin_mm, d.cutter_diameter_mm);
+        let one = LighteningSite {
+            prefix: "pitch",
+            servo: &l.servo_pitch,
+            servo_x: pitch_x,
+            pockets: vec![("battery", l.battery)],
+        };
+        let two = LighteningSite {
+            prefix: "yaw",
+            servo: &l.servo_yaw,
+            servo_x: yaw_x,
+            pockets: vec![("board", l.board)],
+        };
+        let (c1, c2) = (
+            lightening_cuts(&l, &one, m, cutter),
+            lightening_cuts(&l, &two, m, cutter),
+        );
+        l.lightening_1 = c1;
+        l.lightening_2 = c2;
     }
+    l
 }
 
 impl Layout {
