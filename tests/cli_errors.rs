@@ -105,6 +105,8 @@ const TABLE: &[Row] = &[
     // Check limits.
     row(&["build", "--max-section", "0"], 2, &["--max-section = 0", "allowed: more than 0"]),
     row(&["build", "--gait-angle", "0"], 2, &["--gait-angle = 0", "at most 90"]),
+    row(&["build", "--safety-factor", "0"], 2, &["--safety-factor = 0", "allowed: more than 0 and at most 100"]),
+    row(&["check", "--safety-factor", "-1"], 2, &["--safety-factor = -1", "allowed: more than 0"]),
     row(&["check", "--cutters", "em-nope"], 2, &["--cutters = em-nope", "allowed: catalog cutters", "em-eighth-ball-long"]),
     // Design files.
     with_files(&["build", "--design", "d.toml"], &[("d.toml", "wal_mm = 3.0\n")], 2,
@@ -117,6 +119,10 @@ const TABLE: &[Row] = &[
         &["tooling_material = ie-72dc", "a mold tooling material"]),
     with_files(&["build", "--design", "d.toml"], &[("d.toml", "bore_clearance_mm = 2.0\n")], 2,
         &["bore_clearance_mm = 2", "at most 1 mm"]),
+    with_files(&["build", "--design", "d.toml"], &[("d.toml", "lightening_margin_mm = 2.0\n")], 2,
+        &["lightening_margin_mm = 2", "at least the cutter diameter (3.175 mm)", "at most 20 mm"]),
+    with_files(&["build", "--design", "d.toml"], &[("d.toml", "lightening = \"yes\"\n")], 2,
+        &["design file 'd.toml'", "line 1, lightening"]),
     row(&["build", "--design", "missing.toml"], 2, &["design file 'missing.toml'", "No such file"]),
     // Catalog files.
     row(&["build", "--catalog", "missing.toml"], 2, &["catalog: cannot read 'missing.toml'", "No such file"]),

@@ -250,6 +250,9 @@ impl Entry for Material {
         if let Some(t) = self.tensile_mpa {
             positive("material", &self.name, "tensile_mpa", t)?;
         }
+        if let Some(c) = self.compressive_mpa {
+            positive("material", &self.name, "compressive_mpa", c)?;
+        }
         if !(self.price_usd_per_kg.is_finite() && self.price_usd_per_kg >= 0.0) {
             let shown = self.price_usd_per_kg.to_string();
             return Err(bad(

@@ -288,6 +288,10 @@ pub struct Material {
     /// Tensile strength, MPa, where known.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub tensile_mpa: Option<f64>,
+    /// Compressive strength, MPa, where known: the structural check's
+    /// bearing strength at the U-joint pins.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub compressive_mpa: Option<f64>,
     /// Price, US dollars per kg.
     pub price_usd_per_kg: f64,
     /// Linear cure shrinkage of a casting material, percent, where a source

@@ -15,6 +15,7 @@
 //! | [`walls`] | are walls thick enough for the cutter, pockets clear, nothing interfering? |
 //! | [`moldability`] | can each casing half leave its two-piece mold? |
 //! | [`machinability`] | can a vertical cutter mill each mold half's cavity? |
+//! | [`structure`] | can each casing half carry the servos' stall torque (bending, pin bearing)? |
 //!
 //! A failed check is a result (`pass: false`), never an error: [`run_all`]
 //! fails only when a mesh cannot be turned into a collision shape or the
@@ -30,6 +31,7 @@ pub mod machinability;
 pub mod moldability;
 pub mod range_of_motion;
 mod raycast;
+pub mod structure;
 pub mod walls;
 
 pub use error::CheckError;
@@ -134,6 +136,9 @@ pub struct CheckOptions {
     /// The mold cutters the shop has (reach and diameter for the
     /// machinability check); the built-in catalog's by default.
     pub cutters: Vec<crate::catalog::Cutter>,
+    /// Safety factor the structural check asks of each casing half's
+    /// material strength over its stress at servo stall. Default 3.
+    pub safety_factor: f64,
 }
 
 impl Default for CheckOptions {
@@ -150,6 +155,7 @@ impl Default for CheckOptions {
             cutters: crate::catalog::load_builtin()
                 .map(|c| c.cutters.into_values().collect())
                 .unwrap_or_default(),
+            safety_factor: 3.0,
         }
     }
 }
@@ -158,7 +164,8 @@ impl CheckOptions {
     /// Rejects values out of range, naming the option, its value and what is
     /// allowed.
     pub fn validate(&self) -> Result<(), CheckError> {
-        let rules: [(&'static str, f64, f64, f64); 8] = [
+        let rules: [(&'static str, f64, f64, f64); 9] = [
+            ("safety_factor", self.safety_factor, 0.0, 100.0),
             ("max_section_cm2", self.max_section_cm2, 0.0, 10_000.0),
             ("gait_angle_deg", self.gait_angle_deg, 0.0, 90.0),
             (
@@ -212,6 +219,8 @@ pub struct CheckReport {
     pub moldability: Vec<moldability::MoldabilityReport>,
     /// Cutter reach per mold half.
     pub machinability: Vec<machinability::MachinabilityReport>,
+    /// Bending at the weakest body station and pin bearing per casing half.
+    pub structure: structure::StructureReport,
 }
 
 impl CheckReport {
@@ -249,6 +258,7 @@ pub fn run_all(
             )
         })
         .collect();
+    let structure = structure::check_structure(design, parts, &linkages, opts.safety_factor);
     // The range-of-motion sweep is the longest check and shares nothing
     // mutable with the others: run it on a second core meanwhile.
     std::thread::scope(|scope| {
@@ -267,6 +277,7 @@ pub fn run_all(
             walls,
             moldability,
             machinability,
+            structure,
             opts,
         )
     })
@@ -308,6 +319,7 @@ fn finish(
     walls: walls::WallsReport,
     moldability: Vec<moldability::MoldabilityReport>,
     machinability: Vec<machinability::MachinabilityReport>,
+    structure: structure::StructureReport,
     opts: &CheckOptions,
 ) -> Result<CheckReport, CheckError> {
     for l in &linkages {
@@ -315,6 +327,7 @@ fn finish(
     }
     checks.extend(section.results.iter().cloned());
     checks.extend(walls.results.iter().cloned());
+    checks.extend(structure.results.iter().cloned());
     for m in &moldability {
         checks.push(m.result.clone());
     }
@@ -332,6 +345,7 @@ fn finish(
         walls,
         moldability,
         machinability,
+        structure,
     })
 }
 

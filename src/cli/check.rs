@@ -42,6 +42,15 @@ pub struct CheckFlags {
     /// diameter.
     #[arg(long, value_name = "NAMES", value_delimiter = ',')]
     pub cutters: Option<Vec<String>>,
+    /// Safety factor the structural check asks of the casing material's
+    /// strength over its stress at servo stall.
+    #[arg(
+        long,
+        value_name = "FACTOR",
+        default_value_t = 3.0,
+        allow_negative_numbers = true
+    )]
+    pub safety_factor: f64,
     /// Exit with code 3 when any check fails (outputs are still written).
     #[arg(long)]
     pub strict: bool,
@@ -53,6 +62,7 @@ impl CheckFlags {
         let opts = CheckOptions {
             max_section_cm2: self.max_section,
             gait_angle_deg: self.gait_angle,
+            safety_factor: self.safety_factor,
             ..CheckOptions::default()
         };
         opts.validate().map_err(check_error)?;
@@ -115,6 +125,7 @@ pub(super) fn check_error(e: CheckError) -> CliError {
             let flag = match name {
                 "max_section_cm2" => "--max-section",
                 "gait_angle_deg" => "--gait-angle",
+                "safety_factor" => "--safety-factor",
                 "cutter_flute_length_mm" => "--cutters (reach_mm)",
                 other => other,
             };
