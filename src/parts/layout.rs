@@ -263,39 +263,52 @@ fn lightening_cuts(l: &Layout, site: &LighteningSite, m: f64, cutter: f64) -> Ve
     let top = l.z[1] + 1.0;
     let horn = s.horn_dir;
     let servo_pocket = s.body.grown(c);
-    // y ranges on the horn side (+horn) and the other side, as sorted pairs.
-    let side = |from_center: f64, to: f64| sorted(horn * from_center, horn * to);
+    // A y range `a..b` from the centre line on one side (+1 the horn's),
+    // as a sorted pair; empty (dropped below) when `a >= b`.
+    let side = |sign: f64, a: f64, b: f64| {
+        if a < b {
+            sorted(sign * horn * a, sign * horn * b)
+        } else {
+            [0.0, 0.0]
+        }
+    };
     let rib_edge = if horn > 0.0 {
         servo_pocket.y[1] + m
     } else {
         -(servo_pocket.y[0] - m)
     };
-    let mut cuts = vec![
-        (
+    let mut cuts = Vec::new();
+    // The side pocket, and the window beside it only where it exists (a
+    // window without it would leave a sliver of the wall inside).
+    if w_in - rib_edge >= cutter {
+        cuts.push((
             "side_pocket",
             BoxPlan {
                 x: site.servo_x,
-                y: side(rib_edge, w_in),
+                y: side(1.0, rib_edge, w_in),
                 z: [floor_top, top],
             },
-        ),
-        (
+        ));
+        cuts.push((
             "side_window",
             BoxPlan {
                 x: [site.servo_x[0] + m, site.servo_x[1] - m],
-                y: side(w_in - 0.5, w + 1.0),
+                y: side(1.0, w_in - 0.5, w + 1.0),
                 z: [floor_top + m, top],
             },
-        ),
-        (
+        ));
+    }
+    // The servo stands against the other side's wall (see `servo_plan`).
+    if (servo_pocket.y[0] + w_in).abs() < 1e-9 || (servo_pocket.y[1] - w_in).abs() < 1e-9 {
+        cuts.push((
             "wall_window",
             BoxPlan {
                 x: [servo_pocket.x[0] + m, servo_pocket.x[1] - m],
-                y: side(-(w_in - 0.5), -(w + 1.0)),
+                y: side(-1.0, w_in - 0.5, w + 1.0),
                 z: [s.ears[0].z[0], top],
             },
-        ),
-    ];
+        ));
+    }
     let floor = |p: &BoxPlan| BoxPlan {
         x: [p.x[0] + m, p.x[1] - m],
         y: [p.y[0] + m, p.y[1] - m],
