@@ -405,6 +405,8 @@ mod tests {
             "wall_casing_1",
             "undercuts_casing_1",
             "machinability_casing_1_top",
+            "structure_bending_casing_1",
+            "structure_bearing_casing_2",
         ] {
             assert!(r.checks.iter().any(|c| c.name == name), "{name} missing");
             assert!(json.contains(name));
