@@ -141,6 +141,13 @@ pub fn cut(stock: &mut HeightGrid, tool: &Tool, segments: &[Segment], log: &mut 
 
 /// Cuts the rows from `j_first` held in `rows`; returns how deep each
 /// rapid went into them.
+///
+/// Two cullings keep this from evaluating every cell of every move's box,
+/// neither changing a result: each row visits only the x interval of the
+/// move's swept disc (the capsule round its (x, y) line), and skips the
+/// cells already at or below the lowest the cutter could reach in that
+/// row (its lowest tip height plus its profile at the row's distance from
+/// the move), which the move cannot lower.
 fn cut_band(
     g: &HeightGrid,
     j_first: usize,
@@ -153,19 +160,31 @@ fn cut_band(
     let j_last = j_first + rows.len() / nx - 1;
     let mut worst = vec![0.0f64; segments.len()];
     for (k, s) in segments.iter().enumerate() {
-        let (xa, xb) = (s.from[0].min(s.to[0]) - r, s.from[0].max(s.to[0]) + r);
-        let (ya, yb) = (s.from[1].min(s.to[1]) - r, s.from[1].max(s.to[1]) + r);
-        let (Some((i0, i1)), Some((j0, j1))) = (g.span(0, xa, xb), g.span(1, ya, yb)) else {
+        let (ya, yb) = (s.from[1].min(s.to[1]), s.from[1].max(s.to[1]));
+        let Some((j0, j1)) = g.span(1, ya - r, yb + r) else {
             continue;
         };
-        let (j0, j1) = (j0.max(j_first), j1.min(j_last));
-        for j in j0..=j1 {
+        let z_low = s.from[2].min(s.to[2]);
+        for j in j0.max(j_first)..=j1.min(j_last) {
             let cy = g.y0 + j as f64 * g.cell_mm;
+            let Some((xa, xb)) = capsule_row(s, r, cy) else {
+                continue;
+            };
+            let Some((i0, i1)) = g.span(0, xa - ROW_PAD_MM, xb + ROW_PAD_MM) else {
+                continue;
+            };
+            let dy = (ya - cy).max(cy - yb).max(0.0).min(r);
+            // Lowest the cutter's surface can be in this row, less a margin
+            // for the rounding of the exact evaluation.
+            let floor = z_low + tool.profile_mm(dy) - ROW_PAD_MM;
             let row = (j - j_first) * nx;
             for i in i0..=i1 {
+                let h = &mut rows[row + i];
+                if *h <= floor {
+                    continue;
+                }
                 let cx = g.x0 + i as f64 * g.cell_mm;
                 if let Some(z) = lowest_over(tool.shape, r, s, cx, cy) {
-                    let h = &mut rows[row + i];
                     if s.rapid {
                         worst[k] = worst[k].max(*h - z);
                     } else if z < *h {
@@ -176,6 +195,47 @@ fn cut_band(
         }
     }
     worst
+}
+
+/// Margin of the cullings in [`cut_band`], mm: far above rounding, far
+/// below a cell.
+const ROW_PAD_MM: f64 = 1e-6;
+
+/// The x interval where the line y = `cy` meets the disc of radius `r`
+/// swept along the move's (x, y) projection: the union of the two end
+/// discs and the band between them (all convex, so their hull in the row
+/// is the interval from the least low end to the greatest high end).
+fn capsule_row(s: &Segment, r: f64, cy: f64) -> Option<(f64, f64)> {
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for p in [s.from, s.to] {
+        let dy = cy - p[1];
+        if dy.abs() <= r {
+            let w = (r * r - dy * dy).sqrt();
+            lo = lo.min(p[0] - w);
+            hi = hi.max(p[0] + w);
+        }
+    }
+    let (ux, uy) = (s.to[0] - s.from[0], s.to[1] - s.from[1]);
+    let len = (ux * ux + uy * uy).sqrt();
+    if len > 1e-12 {
+        // The band's corners, in order round it.
+        let (nx, ny) = (-uy / len * r, ux / len * r);
+        let c = [
+            [s.from[0] + nx, s.from[1] + ny],
+            [s.to[0] + nx, s.to[1] + ny],
+            [s.to[0] - nx, s.to[1] - ny],
+            [s.from[0] - nx, s.from[1] - ny],
+        ];
+        for e in 0..4 {
+            let (a, b) = (c[e], c[(e + 1) % 4]);
+            if (a[1] - cy) * (b[1] - cy) <= 0.0 && a[1] != b[1] {
+                let x = a[0] + (cy - a[1]) / (b[1] - a[1]) * (b[0] - a[0]);
+                lo = lo.min(x);
+                hi = hi.max(x);
+            }
+        }
+    }
+    (lo <= hi).then_some((lo, hi))
 }
 
 #[cfg(test)]
