@@ -4,6 +4,7 @@
 use super::cutter::CutterShape;
 use super::drop_cutter::DropCutter;
 use crate::geometry::Mesh;
+use rayon::prelude::*;
 
 /// Heights at cell centres, mm.
 #[derive(Debug, Clone, PartialEq)]
@@ -64,12 +65,17 @@ impl HeightGrid {
         // A flat cutter of vanishing radius is an exact ray from above.
         let probe = DropCutter::new(mesh, CutterShape::Flat, 1e-9);
         let mut out = self.clone();
-        for j in 0..self.ny {
-            for i in 0..self.nx {
-                let (x, y) = self.xy(i, j);
-                out.z[j * self.nx + i] = probe.tip_z(x, y).unwrap_or(floor).max(floor);
-            }
-        }
+        // Rows on the available cores; each cell is its own query, so the
+        // result does not depend on the split.
+        out.z
+            .par_chunks_mut(self.nx)
+            .enumerate()
+            .for_each(|(j, row)| {
+                for (i, z) in row.iter_mut().enumerate() {
+                    let (x, y) = self.xy(i, j);
+                    *z = probe.tip_z(x, y).unwrap_or(floor).max(floor);
+                }
+            });
         out
     }
 

@@ -7,6 +7,7 @@
 use super::cutter::Tool;
 use super::path::{ClSurface, Clearance, Operation, OperationKind, PathBuilder};
 use super::roughing::spaced;
+use rayon::prelude::*;
 
 /// Largest gap between a move and the exact cutter-location curve, mm.
 pub const CHORD_TOLERANCE_MM: f64 = 0.001;
@@ -87,8 +88,9 @@ pub fn raster_rows(
     stepover: f64,
     step: f64,
 ) -> Vec<Vec<[f64; 3]>> {
+    // Rows on the available cores, collected in order.
     spaced(lo[1], hi[1], stepover)
-        .iter()
+        .par_iter()
         .enumerate()
         .map(|(j, &y)| {
             let (xa, xb) = if j % 2 == 0 {

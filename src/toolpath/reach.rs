@@ -8,16 +8,22 @@
 use super::cutter::Tool;
 use super::height_grid::HeightGrid;
 use super::path::ClSurface;
+use rayon::prelude::*;
 
 /// The ideal machined surface of `tool` over `grid`'s cells.
 pub fn reachable_surface(grid: &HeightGrid, tool: &Tool, cl: &ClSurface) -> HeightGrid {
     let mut clg = grid.clone();
-    for j in 0..grid.ny {
-        for i in 0..grid.nx {
-            let (x, y) = grid.xy(i, j);
-            clg.z[j * grid.nx + i] = cl.z(x, y);
-        }
-    }
+    // Rows on the available cores: every cell is computed on its own, so
+    // the result does not depend on the split.
+    clg.z
+        .par_chunks_mut(grid.nx)
+        .enumerate()
+        .for_each(|(j, row)| {
+            for (i, z) in row.iter_mut().enumerate() {
+                let (x, y) = grid.xy(i, j);
+                *z = cl.z(x, y);
+            }
+        });
     let r = tool.radius_mm;
     let k = (r / grid.cell_mm).floor() as i64;
     let mut disc: Vec<(i64, i64, f64)> = Vec::new();
@@ -31,18 +37,23 @@ pub fn reachable_surface(grid: &HeightGrid, tool: &Tool, cl: &ClSurface) -> Heig
     }
     let (nx, ny) = (grid.nx as i64, grid.ny as i64);
     let mut out = grid.clone();
-    for j in 0..ny {
-        for i in 0..nx {
-            let mut m = f64::INFINITY;
-            for &(di, dj, b) in &disc {
-                let (ii, jj) = (i + di, j + dj);
-                if ii >= 0 && jj >= 0 && ii < nx && jj < ny {
-                    m = m.min(clg.z[(jj * nx + ii) as usize] + b);
+    out.z
+        .par_chunks_mut(grid.nx)
+        .enumerate()
+        .for_each(|(j, row)| {
+            let j = j as i64;
+            for (i, z) in row.iter_mut().enumerate() {
+                let i = i as i64;
+                let mut m = f64::INFINITY;
+                for &(di, dj, b) in &disc {
+                    let (ii, jj) = (i + di, j + dj);
+                    if ii >= 0 && jj >= 0 && ii < nx && jj < ny {
+                        m = m.min(clg.z[(jj * nx + ii) as usize] + b);
+                    }
                 }
+                *z = m;
             }
-            out.z[(j * nx + i) as usize] = m;
-        }
-    }
+        });
     out
 }
 

@@ -10,6 +10,7 @@
 
 use super::cutter::Tool;
 use super::path::{ClSurface, Clearance, Operation, OperationKind, PathBuilder};
+use rayon::prelude::*;
 
 /// Where and how deep roughing cuts.
 #[derive(Debug, Clone, Copy)]
@@ -40,7 +41,7 @@ pub fn roughing(tool: &Tool, cl: &ClSurface, plan: &RoughingPlan, clear: Clearan
     let ys = spaced(plan.lo[1], plan.hi[1], plan.stepover_mm);
     let xs = spaced(plan.lo[0], plan.hi[0], plan.sample_mm);
     let heights: Vec<Vec<f64>> = ys
-        .iter()
+        .par_iter()
         .map(|&y| xs.iter().map(|&x| cl.z(x, y)).collect())
         .collect();
     let lowest = heights

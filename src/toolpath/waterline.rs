@@ -11,6 +11,7 @@
 
 use super::path::ClSurface;
 use super::roughing::spaced;
+use rayon::prelude::*;
 use std::collections::HashMap;
 
 /// How close a contour point is placed to the exact crossing, mm.
@@ -31,12 +32,11 @@ impl ClGrid {
     pub fn sample(cl: &ClSurface, lo: [f64; 2], hi: [f64; 2], step: f64) -> ClGrid {
         let xs = spaced(lo[0], hi[0], step);
         let ys = spaced(lo[1], hi[1], step);
-        let mut z = Vec::with_capacity(xs.len() * ys.len());
-        for &y in &ys {
-            for &x in &xs {
-                z.push(cl.z(x, y));
-            }
-        }
+        // Rows on the available cores, collected in order.
+        let z = ys
+            .par_iter()
+            .flat_map_iter(|&y| xs.iter().map(move |&x| cl.z(x, y)))
+            .collect();
         ClGrid { xs, ys, z }
     }
 
@@ -85,11 +85,12 @@ pub fn waterlines(cl: &ClSurface, grid: &ClGrid, dz: f64) -> Vec<Vec<[f64; 3]>> 
     );
     levels.sort_by(|a, b| b.total_cmp(a));
     levels.dedup_by(|a, b| (*a - *b).abs() < 1e-6);
-    let mut out = Vec::new();
-    for level in levels {
-        out.extend(level_contours(cl, grid, level));
-    }
-    out
+    // Levels on the available cores, kept in order.
+    let per_level: Vec<Vec<Vec<[f64; 3]>>> = levels
+        .par_iter()
+        .map(|&level| level_contours(cl, grid, level))
+        .collect();
+    per_level.into_iter().flatten().collect()
 }
 
 /// How far above a flat floor its wall-foot contour runs, mm.
