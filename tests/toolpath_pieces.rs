@@ -131,7 +131,12 @@ fn rs274(program: &str, table: &str) -> Result<String, String> {
     );
     std::fs::write(&ngc, program).unwrap();
     std::fs::write(&tbl, table).unwrap();
+    // Run inside that directory too: rs274 keeps its parameter file
+    // (rs274ngc.var) in the working directory, which parallel calls would
+    // otherwise share (a tool table read mid-write showed as "tool not
+    // found" under load).
     let run = std::process::Command::new("rs274")
+        .current_dir(&dir)
         .arg("-t")
         .arg(&tbl)
         .arg("-g")
