@@ -1,4 +1,5 @@
-//! BOM, cost and the PDF report for the reference module (target: under
+//! BOM, cost and the PDF report (with its gait torque pages) for the
+//! reference module (target: under
 //! 100 ms together), each alone, and a baseline in the same run (the three
 //! part STLs rendered to bytes) so the figures can be compared across noisy
 //! machines.
@@ -19,6 +20,12 @@ fn cost(c: &mut Criterion) {
     let parts = build_module(&design).unwrap();
     let mass = mass_report(&design, &parts);
     let checks = run_all(&design, &parts, &CheckOptions::default()).unwrap();
+    // The loop's gait and verdict, for the report's torque pages (as
+    // `modgen build` draws them).
+    let looped =
+        modgen::pipeline::run_loop(&design, &modgen::pipeline::LoopOptions::with_gait()).unwrap();
+    let gait = modgen::export::report_gait(&looped);
+    assert!(gait.is_some(), "the reference gait ran");
     let rates = CostRates::from_catalog(&cat).unwrap();
     let inputs = CostInputs {
         design: &design,
@@ -35,7 +42,7 @@ fn cost(c: &mut Criterion) {
         mass: &mass,
         checks: Some(&checks),
         cost: Some(&report),
-        gait: None,
+        gait: gait.as_ref(),
     };
     let mut g = c.benchmark_group("cost");
     g.sample_size(20);

@@ -168,7 +168,7 @@ pub fn gait_files(hand_off: &crate::firmware::HandOff) -> Result<Vec<OutputFile>
 /// The report's gait pages from the build's gait stage: every step's joint
 /// torques, with the servo's available joint torque drawn for the step's
 /// most loaded driven joint (the line the verdict judges it against).
-fn report_gait(out: &BuildOutput) -> Option<crate::report::GaitFigures> {
+pub fn report_gait(out: &BuildOutput) -> Option<crate::report::GaitFigures> {
     let stage = out.gait.as_ref()?;
     let result = stage.result.as_ref()?;
     let verdict = stage.verdict.as_ref()?;
