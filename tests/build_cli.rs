@@ -86,8 +86,17 @@ fn reference_meets_the_envelope_targets() {
     let module = s["module_mass_kg"].as_f64().unwrap();
     assert!(module > 3.0 * 0.015, "module mass {module}");
     // Four STLs, mass.json, robot.urdf, checks.json, gait.json; bom.csv,
-    // bom.json, cost.json and report.pdf.
-    assert_eq!(doc["written"].as_array().unwrap().len(), 12);
+    // bom.json, cost.json and report.pdf (12 files), then the mold pieces,
+    // their manifest and the toolpaths.
+    let written = doc["written"].as_array().unwrap();
+    let molds = written
+        .iter()
+        .filter(|p| p.as_str().unwrap().contains("molds/"))
+        .count();
+    assert_eq!(written.len(), 12 + molds);
+    assert!(written
+        .iter()
+        .any(|p| p.as_str().unwrap().ends_with("molds/manifest.json")));
     assert!(
         doc["checks"].as_array().unwrap().len() > 20,
         "the checks are part of the build output"

@@ -140,6 +140,9 @@ pub fn run(args: BuildArgs) -> Result<(), CliError> {
         .map_err(|e| CliError::Input(e.to_string()))?;
     let output = build(&design).map_err(|e| CliError::Failed(format!("geometry: {e}")))?;
     let output = output.checked(&opts).map_err(check_error)?;
+    let output = output
+        .with_molds(&crate::molds::MoldOptions::from_checks(&opts))
+        .map_err(|e| CliError::Failed(format!("molds: {e}")))?;
     let output = output.with_gait(&loop_opts).map_err(loop_error)?;
     let output = output
         .with_toolpaths(&catalog, &crate::toolpath::ToolpathOptions::default())

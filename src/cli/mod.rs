@@ -12,6 +12,7 @@ pub mod check;
 mod cost;
 mod design_flags;
 mod gait;
+mod molds;
 mod sweep;
 
 pub use design_flags::DesignFlags;
@@ -42,6 +43,8 @@ pub enum Command {
     Cost(cost::CostArgs),
     /// Optimise (or evaluate) the rectilinear gait: torques, effort, speed.
     Gait(gait::GaitArgs),
+    /// Build the two-stage mold tooling: STL per piece and molds/manifest.json.
+    Molds(molds::MoldsArgs),
     /// Sweep a grid of designs (servos, batteries, materials, gait angles,
     /// step times): the loop for each, the Pareto set, CSV and plot.
     Sweep(sweep::SweepArgs),
@@ -101,6 +104,7 @@ pub fn run(cli: Cli) -> i32 {
         Command::Check(args) => check::run(args),
         Command::Cost(args) => cost::run(args),
         Command::Gait(args) => gait::run(args),
+        Command::Molds(args) => molds::run(args),
         Command::Sweep(args) => sweep::run(args),
     };
     match result {

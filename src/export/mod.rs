@@ -47,8 +47,21 @@ pub fn build_files(out: &BuildOutput) -> Result<Vec<OutputFile>, String> {
             bytes: text.into_bytes(),
         });
     }
+    if let Some(molds) = &out.molds {
+        files.extend(mold_files(molds)?);
+    }
     if let Some(checks) = &out.checks {
-        let text = serde_json::to_string_pretty(checks).map_err(|e| e.to_string())? + "\n";
+        let mut report = serde_json::to_value(checks).map_err(|e| e.to_string())?;
+        // The mold checks sit beside the design checks in the same form.
+        if let (Some(molds), Some(rows)) = (
+            &out.molds,
+            report.get_mut("checks").and_then(|c| c.as_array_mut()),
+        ) {
+            for c in &molds.checks {
+                rows.push(serde_json::to_value(c).map_err(|e| e.to_string())?);
+            }
+        }
+        let text = serde_json::to_string_pretty(&report).map_err(|e| e.to_string())? + "\n";
         files.push(OutputFile {
             path: PathBuf::from("reports/checks.json"),
             bytes: text.into_bytes(),
@@ -109,6 +122,24 @@ fn cost_files(cost: &crate::cost::CostReport) -> Result<Vec<OutputFile>, String>
             bytes: json(&crate::cost::cost_json(cost))?,
         },
     ])
+}
+
+/// The files of the molds stage: one binary STL per piece and
+/// `molds/manifest.json`.
+pub fn mold_files(molds: &crate::molds::MoldSet) -> Result<Vec<OutputFile>, String> {
+    let mut files = Vec::new();
+    for (_, piece) in molds.pieces() {
+        files.push(OutputFile {
+            path: PathBuf::from("molds").join(format!("{}.stl", piece.file_stem)),
+            bytes: stl_bytes(&piece.mesh),
+        });
+    }
+    let text = serde_json::to_string_pretty(molds).map_err(|e| e.to_string())? + "\n";
+    files.push(OutputFile {
+        path: PathBuf::from("molds/manifest.json"),
+        bytes: text.into_bytes(),
+    });
+    Ok(files)
 }
 
 /// The files of the gait hand-off: `reports/gait_trajectory.csv` (the

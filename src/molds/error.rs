@@ -25,4 +25,13 @@ pub enum MoldError {
         /// The kernel's error.
         source: GeometryError,
     },
+    /// The parts ask for tooling this stage cannot build (e.g. a pull
+    /// direction that is not +z).
+    #[error("mold '{mold}': {reason}")]
+    Unsupported {
+        /// The mold.
+        mold: String,
+        /// Why.
+        reason: String,
+    },
 }

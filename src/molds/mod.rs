@@ -17,7 +17,12 @@
 //! The pieces of a mold, the cavity and the inserts tile the closed block
 //! exactly (the tests check the volume identity).
 
+mod cavity;
+mod checks;
 mod error;
+mod solids;
+mod stage1;
+mod tooling;
 mod types;
 
 pub use error::MoldError;
@@ -84,9 +89,67 @@ pub fn build_molds(
     parts: &ModuleParts,
     opts: &MoldOptions,
 ) -> Result<MoldSet, MoldError> {
-    let _ = (design, parts, opts);
+    let mut molds = Vec::new();
+    let mut results = Vec::new();
+    for part in [&parts.casing_1, &parts.casing_2] {
+        let (mold, cores, layout) = stage1::stage1_mold(design, part, opts)?;
+        if opts.run_checks {
+            let declared: Vec<(String, Option<String>)> = part
+                .features
+                .iter()
+                .filter(|f| {
+                    matches!(
+                        f.kind,
+                        crate::parts::FeatureKind::SplitCore | crate::parts::FeatureKind::SideCore
+                    )
+                })
+                .map(|f| {
+                    let along_pull = f.axis.map(|a| a.index()) == Some(2);
+                    let by: Vec<&str> = cores
+                        .iter()
+                        .filter(|c| c.feature == f.name)
+                        .map(|c| c.name.as_str())
+                        .collect();
+                    let formed = if !by.is_empty() {
+                        Some(by.join(" + "))
+                    } else if along_pull {
+                        Some("the halves' pins (along the pull)".to_string())
+                    } else {
+                        None
+                    };
+                    (f.name.clone(), formed)
+                })
+                .collect();
+            let cast = cavity_part(&mold);
+            results.extend(checks::mold_checks(
+                &mold,
+                &cast,
+                &declared,
+                design.cutter_diameter_mm,
+                opts,
+            ));
+            let _ = &layout.notes;
+        }
+        molds.push(mold);
+    }
     Ok(MoldSet {
-        molds: Vec::new(),
-        checks: Vec::new(),
+        molds,
+        checks: results,
     })
+}
+
+/// The cast part of a mold: its cavity without the sprue and vents is not
+/// kept separately, so the demolding test uses the whole cavity (the
+/// sprue and vents are vertical: a piece that clears the part clears them
+/// too, except the top half, which slides along them).
+fn cavity_part(mold: &Mold) -> crate::geometry::Mesh {
+    mold.cavity.clone()
+}
+
+/// `+x`, `-z`, ... for a principal unit vector (its components otherwise).
+pub fn pull_label(v: &[f64; 3]) -> String {
+    match solids::Dir::of(&nalgebra::Vector3::from(*v)) {
+        Some(d) => d.label(),
+        None => format!("{v:?}"),
+    }
 }

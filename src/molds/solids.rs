@@ -1,0 +1,582 @@
+//! Solid operations the molds need beyond the geometry kernel: sweeping a
+//! solid along a principal direction (the region a piece passes through as
+//! it is pulled, or the shadow a part casts), point-in-solid by ray parity,
+//! ray hits, and column intervals along z.
+//!
+//! A sweep along `d` of a closed solid `M` is `M` plus, for every triangle
+//! facing `d`, the prism from the triangle to a plane across `d`: every
+//! point that a ray from `M` along `d` reaches lies in one of them. The
+//! prisms are convex (a triangle and its projection), so the sweep is one
+//! balanced union of small convex solids.
+
+use crate::geometry::{union_all, GeometryError, Mesh};
+use nalgebra::{Point3, Vector3};
+
+/// `|n·d|` below which a triangle counts as parallel to the direction.
+const PARALLEL_EPS: f64 = 1e-9;
+
+/// Vertices closer than this along every axis are one vertex, mm: the
+/// kernel leaves slivers between a cylinder's vertex at `r·cos(π/2)` and a
+/// box face at exactly 0; prisms standing on such slivers would meet
+/// their neighbours along a line instead of a face.
+pub const WELD_MM: f64 = 1e-9;
+
+/// `mesh` with vertices within [`WELD_MM`] merged (the first one kept
+/// exactly) and the triangles that collapse removed; the mesh unchanged
+/// if merging would make an edge shared by more than two triangles.
+pub fn welded(mesh: &Mesh) -> Mesh {
+    use std::collections::HashMap;
+    let key = |p: &Point3<f64>| {
+        (
+            (p.x / WELD_MM).round() as i64,
+            (p.y / WELD_MM).round() as i64,
+            (p.z / WELD_MM).round() as i64,
+        )
+    };
+    let mut first: HashMap<(i64, i64, i64), u32> = HashMap::new();
+    let mut map = Vec::with_capacity(mesh.vertices.len());
+    let mut vertices = Vec::new();
+    for p in &mesh.vertices {
+        let k = key(p);
+        let id = *first.entry(k).or_insert_with(|| {
+            vertices.push(*p);
+            (vertices.len() - 1) as u32
+        });
+        map.push(id);
+    }
+    if vertices.len() == mesh.vertices.len() {
+        return mesh.clone();
+    }
+    let triangles: Vec<[u32; 3]> = mesh
+        .triangles
+        .iter()
+        .map(|t| t.map(|i| map[i as usize]))
+        .filter(|t| t[0] != t[1] && t[1] != t[2] && t[2] != t[0])
+        .collect();
+    let out = Mesh::new(vertices, triangles);
+    if crate::geometry::check_solid("welded", &out).is_ok() {
+        out
+    } else {
+        mesh.clone()
+    }
+}
+
+/// A principal direction: axis index and sign.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Dir {
+    /// 0, 1 or 2 for x, y, z.
+    pub axis: usize,
+    /// +1 or -1.
+    pub sign: f64,
+}
+
+impl Dir {
+    /// Unit vector.
+    pub fn vector(self) -> Vector3<f64> {
+        let mut v = Vector3::zeros();
+        v[self.axis] = self.sign;
+        v
+    }
+    /// The opposite direction.
+    pub fn reversed(self) -> Dir {
+        Dir {
+            axis: self.axis,
+            sign: -self.sign,
+        }
+    }
+    /// `+x`, `-z`, ...
+    pub fn label(self) -> String {
+        format!(
+            "{}{}",
+            if self.sign > 0.0 { "+" } else { "-" },
+            ["x", "y", "z"][self.axis]
+        )
+    }
+    /// The principal direction of a unit vector, if it is one.
+    pub fn of(v: &Vector3<f64>) -> Option<Dir> {
+        (0..3).find_map(|axis| {
+            let others = (0..3).filter(|&j| j != axis).all(|j| v[j].abs() < 1e-9);
+            (others && v[axis].abs() > 0.5).then(|| Dir {
+                axis,
+                sign: v[axis].signum(),
+            })
+        })
+    }
+}
+
+/// The prism between triangle `tri` and its projection along `d` onto the
+/// plane where coordinate `d.axis` equals `w_end` (beyond every vertex
+/// along `d`), outward-oriented; `None` when the triangle is parallel to
+/// `d` (no volume).
+pub fn prism_to_plane(tri: [Point3<f64>; 3], d: Dir, w_end: f64) -> Option<Mesh> {
+    let n = (tri[1] - tri[0]).cross(&(tri[2] - tri[0]));
+    if n.norm() < 1e-12 || (n[d.axis] / n.norm()).abs() < PARALLEL_EPS {
+        return None;
+    }
+    let project = |p: &Point3<f64>| {
+        let mut q = *p;
+        q[d.axis] = w_end;
+        q
+    };
+    // An edge along d projects to one point: the solid is then the
+    // tetrahedron of the edge's far end from the plane, the third vertex,
+    // the shared projection and the third vertex's projection.
+    let scale = (tri[1] - tri[0]).norm() + (tri[2] - tri[1]).norm() + (tri[0] - tri[2]).norm();
+    for i in 0..3 {
+        let (a, b, c) = (tri[i], tri[(i + 1) % 3], tri[(i + 2) % 3]);
+        if (project(&a) - project(&b)).norm() <= 1e-9 * scale {
+            let far = if (a[d.axis] - w_end).abs() > (b[d.axis] - w_end).abs() {
+                a
+            } else {
+                b
+            };
+            let mut m = Mesh::new(
+                vec![far, c, project(&far), project(&c)],
+                vec![[0, 1, 2], [0, 3, 1], [0, 2, 3], [1, 3, 2]],
+            );
+            if m.signed_volume() < 0.0 {
+                for t in &mut m.triangles {
+                    t.swap(1, 2);
+                }
+            }
+            return Some(m);
+        }
+    }
+    let mut vertices = tri.to_vec();
+    vertices.extend(tri.iter().map(project));
+    // Faces for a triangle whose normal points along d (the cap at the
+    // triangle faces against the sweep, the far cap along it).
+    let mut triangles = vec![[0u32, 2, 1], [3, 4, 5]];
+    for i in 0..3u32 {
+        let j = (i + 1) % 3;
+        triangles.push([i, j, j + 3]);
+        triangles.push([i, j + 3, i + 3]);
+    }
+    let mut m = Mesh::new(vertices, triangles);
+    if m.signed_volume() < 0.0 {
+        for t in &mut m.triangles {
+            t.swap(1, 2);
+        }
+    }
+    Some(m)
+}
+
+/// How far a sweep prism's bottom sinks into the solid it stands on, mm,
+/// so the two overlap in volume (the kernel keeps solids that only touch
+/// face to face as separate shells). Vertices on a silhouette edge do not
+/// sink: there the bottom would poke out of the solid.
+const SINK_MM: f64 = 0.01;
+
+/// The solid `mesh` swept along `d` up to the plane `w_end` (coordinate
+/// `d.axis`), restricted to the triangles `keep` accepts: `mesh` united
+/// with one prism per patch of edge-connected triangles facing `d`.
+pub fn sweep(
+    mesh: &Mesh,
+    d: Dir,
+    w_end: f64,
+    keep: impl Fn(&[Point3<f64>; 3]) -> bool,
+) -> Result<Mesh, GeometryError> {
+    let mesh = welded(mesh);
+    let mut all = vec![mesh.clone()];
+    all.extend(facing_prisms(&mesh, d, w_end, keep));
+    union_all(&all)
+}
+
+/// The prisms alone (see [`sweep`]), for a mesh already [`welded`].
+pub fn facing_prisms(
+    mesh: &Mesh,
+    d: Dir,
+    w_end: f64,
+    keep: impl Fn(&[Point3<f64>; 3]) -> bool,
+) -> Vec<Mesh> {
+    use std::collections::HashMap;
+    let dv = d.vector();
+    let facing = |t: usize| {
+        let n = mesh.triangle_normal(t);
+        let len = n.norm();
+        if len < 1e-12 {
+            0.0
+        } else {
+            n.dot(&dv) / len
+        }
+    };
+    let selected: Vec<bool> = (0..mesh.triangles.len())
+        .map(|t| facing(t) > PARALLEL_EPS && keep(&mesh.triangle_points(t)))
+        .collect();
+    let mut by_edge: HashMap<(u32, u32), usize> = HashMap::new();
+    for (t, tri) in mesh.triangles.iter().enumerate() {
+        for e in 0..3 {
+            by_edge.insert((tri[e], tri[(e + 1) % 3]), t);
+        }
+    }
+    let mut seen = vec![false; mesh.triangles.len()];
+    let mut out = Vec::new();
+    for start in 0..mesh.triangles.len() {
+        if !selected[start] || seen[start] {
+            continue;
+        }
+        seen[start] = true;
+        let mut patch = vec![start];
+        let mut head = 0;
+        while head < patch.len() {
+            let t = patch[head];
+            head += 1;
+            let tri = mesh.triangles[t];
+            for e in 0..3 {
+                if let Some(&q) = by_edge.get(&(tri[(e + 1) % 3], tri[e])) {
+                    if selected[q] && !seen[q] {
+                        seen[q] = true;
+                        patch.push(q);
+                    }
+                }
+            }
+        }
+        match patch_prism(mesh, &patch, &selected, &by_edge, d, w_end, &facing) {
+            Some(m) => out.push(m),
+            None => {
+                // A patch the one-piece prism cannot take (a vertical edge
+                // on its rim): a prism per triangle, sunk the same way.
+                for &t in &patch {
+                    if let Some(m) = patch_prism(mesh, &[t], &selected, &by_edge, d, w_end, &facing)
+                    {
+                        out.push(m);
+                    } else if let Some(m) =
+                        prism_to_plane(mesh.triangle_points(t), d, far_end(mesh, &[t], d, w_end))
+                    {
+                        out.push(m);
+                    }
+                }
+            }
+        }
+    }
+    out
+}
+
+/// The end plane for a patch: `w_end`, or past its farthest vertex.
+fn far_end(mesh: &Mesh, patch: &[usize], d: Dir, w_end: f64) -> f64 {
+    let far = patch
+        .iter()
+        .flat_map(|&t| mesh.triangles[t])
+        .map(|v| mesh.vertices[v as usize][d.axis] * d.sign)
+        .fold(f64::NEG_INFINITY, f64::max);
+    if far + 1e-6 >= w_end * d.sign {
+        (far + 1.0) * d.sign
+    } else {
+        w_end
+    }
+}
+
+/// One closed prism over a patch: its triangles (sunk by [`SINK_MM`] off
+/// silhouettes) below, their projections on the end plane above, a wall
+/// on every rim edge. `None` when that is not a valid solid.
+#[allow(clippy::too_many_arguments)]
+fn patch_prism(
+    mesh: &Mesh,
+    patch: &[usize],
+    selected: &[bool],
+    by_edge: &std::collections::HashMap<(u32, u32), usize>,
+    d: Dir,
+    w_end: f64,
+    facing: &dyn Fn(usize) -> f64,
+) -> Option<Mesh> {
+    use std::collections::{HashMap, HashSet};
+    let end = far_end(mesh, patch, d, w_end);
+    let in_patch: HashSet<usize> = patch.iter().copied().collect();
+    let dv = d.vector();
+    let mut rim: Vec<(u32, u32)> = Vec::new();
+    let mut silhouette: HashSet<u32> = HashSet::new();
+    // Per rim vertex: the outward push (across rim edges whose neighbour
+    // face rises along d, so the prism's wall cuts into that face instead
+    // of lying on it face to face).
+    let mut push: HashMap<u32, Vector3<f64>> = HashMap::new();
+    for &t in patch {
+        let tri = mesh.triangles[t];
+        for e in 0..3 {
+            let (a, b) = (tri[e], tri[(e + 1) % 3]);
+            let other = by_edge.get(&(b, a)).copied();
+            if other.is_some_and(|q| in_patch.contains(&q)) {
+                continue;
+            }
+            rim.push((a, b));
+            let Some(q) = other else {
+                silhouette.insert(a);
+                silhouette.insert(b);
+                continue;
+            };
+            if facing(q) < -PARALLEL_EPS && !selected[q] {
+                silhouette.insert(a);
+                silhouette.insert(b);
+                continue;
+            }
+            if facing(q).abs() <= PARALLEL_EPS {
+                // A wall: does it rise along d from this edge?
+                let [x, y, z] = mesh.triangles[q];
+                let apex = [x, y, z]
+                    .into_iter()
+                    .find(|&v| v != a && v != b)
+                    .unwrap_or(x);
+                let (pa, pb) = (mesh.vertices[a as usize], mesh.vertices[b as usize]);
+                let rise = (mesh.vertices[apex as usize] - pa).dot(&dv);
+                if rise > 1e-9 {
+                    // Outward normal of the edge in the plane across d.
+                    let along = pb - pa;
+                    let mut out = along.cross(&dv);
+                    if out.norm() > 1e-12 {
+                        out = out.normalize();
+                        // Inside the patch lies on the left of a→b seen
+                        // from +d: the cross product along×d points right.
+                        *push.entry(a).or_insert_with(Vector3::zeros) += out;
+                        *push.entry(b).or_insert_with(Vector3::zeros) += out;
+                    }
+                }
+            }
+        }
+    }
+    let mut vertices: Vec<Point3<f64>> = Vec::new();
+    let mut bottom: HashMap<u32, u32> = HashMap::new();
+    let mut top: HashMap<u32, u32> = HashMap::new();
+    let mut top_at: HashMap<(u64, u64, u64), u32> = HashMap::new();
+    for &t in patch {
+        for v in mesh.triangles[t] {
+            if bottom.contains_key(&v) {
+                continue;
+            }
+            let p = mesh.vertices[v as usize];
+            let mut sunk = if silhouette.contains(&v) {
+                p
+            } else {
+                p - dv * SINK_MM
+            };
+            if let Some(o) = push.get(&v) {
+                sunk += o * SINK_MM;
+            }
+            bottom.insert(v, vertices.len() as u32);
+            vertices.push(sunk);
+            let mut q = p;
+            q[d.axis] = end;
+            let key = (q.x.to_bits(), q.y.to_bits(), q.z.to_bits());
+            let id = *top_at.entry(key).or_insert_with(|| {
+                vertices.push(q);
+                (vertices.len() - 1) as u32
+            });
+            top.insert(v, id);
+        }
+    }
+    let mut triangles = Vec::new();
+    for &t in patch {
+        let [a, b, c] = mesh.triangles[t];
+        triangles.push([bottom[&a], bottom[&c], bottom[&b]]);
+        let tt = [top[&a], top[&b], top[&c]];
+        if tt[0] == tt[1] || tt[1] == tt[2] || tt[0] == tt[2] {
+            return None;
+        }
+        triangles.push(tt);
+    }
+    for (a, b) in rim {
+        if top[&a] == top[&b] {
+            return None;
+        }
+        triangles.push([bottom[&a], bottom[&b], top[&b]]);
+        triangles.push([bottom[&a], top[&b], top[&a]]);
+    }
+    let m = Mesh::new(vertices, triangles);
+    crate::geometry::check_solid("prism", &m).ok()?;
+    Some(m)
+}
+
+/// Distance along the unit ray `o + t·dir` to triangle `tri` (Möller–Trumbore),
+/// for `t > 0`.
+pub fn ray_triangle(o: &Point3<f64>, dir: &Vector3<f64>, tri: &[Point3<f64>; 3]) -> Option<f64> {
+    let e1 = tri[1] - tri[0];
+    let e2 = tri[2] - tri[0];
+    let p = dir.cross(&e2);
+    let det = e1.dot(&p);
+    if det.abs() < 1e-14 {
+        return None;
+    }
+    let inv = 1.0 / det;
+    let s = o - tri[0];
+    let u = s.dot(&p) * inv;
+    if !(0.0..=1.0).contains(&u) {
+        return None;
+    }
+    let q = s.cross(&e1);
+    let v = dir.dot(&q) * inv;
+    if v < 0.0 || u + v > 1.0 {
+        return None;
+    }
+    let t = e2.dot(&q) * inv;
+    (t > 0.0).then_some(t)
+}
+
+/// True when `p` is inside the closed solid `mesh` (parity of the crossings
+/// of a ray in a direction no face of the project is aligned with).
+pub fn contains(mesh: &Mesh, p: &Point3<f64>) -> bool {
+    let dir = Vector3::new(0.356_789_1, 0.521_327_7, 0.775_012_3).normalize();
+    mesh.triangles_points()
+        .filter(|tri| ray_triangle(p, &dir, tri).is_some())
+        .count()
+        % 2
+        == 1
+}
+
+/// First hit of a ray on `mesh`: distance and the triangle.
+pub fn first_hit(mesh: &Mesh, o: &Point3<f64>, dir: &Vector3<f64>) -> Option<(f64, usize)> {
+    let mut best: Option<(f64, usize)> = None;
+    for (t, tri) in mesh.triangles_points().enumerate() {
+        if let Some(s) = ray_triangle(o, dir, &tri) {
+            if best.is_none_or(|(b, _)| s < b) {
+                best = Some((s, t));
+            }
+        }
+    }
+    best
+}
+
+/// The z intervals of a closed solid along vertical lines over a grid:
+/// for each column (row-major, `nx` per row, centres at
+/// `x0 + (i + ½)·cell`, `y0 + (j + ½)·cell`), the sorted `[z_in, z_out]`
+/// pairs where the line is inside the solid.
+#[derive(Debug, Clone)]
+pub struct Columns {
+    /// Smallest x of the grid.
+    pub x0: f64,
+    /// Smallest y of the grid.
+    pub y0: f64,
+    /// Cell size, mm.
+    pub cell: f64,
+    /// Cells along x.
+    pub nx: usize,
+    /// Cells along y.
+    pub ny: usize,
+    /// Intervals per column.
+    pub intervals: Vec<Vec<[f64; 2]>>,
+}
+
+impl Columns {
+    /// Centre of column `k`.
+    pub fn center(&self, k: usize) -> (f64, f64) {
+        let (i, j) = (k % self.nx, k / self.nx);
+        (
+            self.x0 + (i as f64 + 0.5) * self.cell,
+            self.y0 + (j as f64 + 0.5) * self.cell,
+        )
+    }
+
+    /// Rasterises `mesh` (closed, outward) onto columns of `cell` mm.
+    pub fn of(mesh: &Mesh, cell: f64) -> Columns {
+        let b = mesh.aabb().unwrap_or(crate::geometry::Aabb {
+            min: Point3::origin(),
+            max: Point3::origin(),
+        });
+        // A small irrational shift keeps column lines off vertices and
+        // edges that sit on round coordinates.
+        let shift = cell * 0.013_579;
+        let (x0, y0) = (b.min.x - cell + shift, b.min.y - cell + shift);
+        let nx = ((b.max.x - x0) / cell).ceil() as usize + 1;
+        let ny = ((b.max.y - y0) / cell).ceil() as usize + 1;
+        let mut hits: Vec<Vec<(f64, bool)>> = vec![Vec::new(); nx * ny];
+        for t in 0..mesh.triangles.len() {
+            let [a, bb, c] = mesh.triangle_points(t);
+            let nz = mesh.triangle_normal(t).z;
+            let det = (bb.x - a.x) * (c.y - a.y) - (c.x - a.x) * (bb.y - a.y);
+            if det.abs() < 1e-14 {
+                continue;
+            }
+            let lo_i = (((a.x.min(bb.x).min(c.x) - x0) / cell - 0.5)
+                .floor()
+                .max(0.0)) as usize;
+            let hi_i = ((((a.x.max(bb.x).max(c.x) - x0) / cell - 0.5).ceil()) as usize).min(nx - 1);
+            let lo_j = (((a.y.min(bb.y).min(c.y) - y0) / cell - 0.5)
+                .floor()
+                .max(0.0)) as usize;
+            let hi_j = ((((a.y.max(bb.y).max(c.y) - y0) / cell - 0.5).ceil()) as usize).min(ny - 1);
+            for j in lo_j..=hi_j {
+                let y = y0 + (j as f64 + 0.5) * cell;
+                for i in lo_i..=hi_i {
+                    let x = x0 + (i as f64 + 0.5) * cell;
+                    let l1 = ((bb.x - x) * (c.y - y) - (c.x - x) * (bb.y - y)) / det;
+                    let l2 = ((c.x - x) * (a.y - y) - (a.x - x) * (c.y - y)) / det;
+                    let l3 = 1.0 - l1 - l2;
+                    if l1 < 0.0 || l2 < 0.0 || l3 < 0.0 {
+                        continue;
+                    }
+                    let z = l1 * a.z + l2 * bb.z + l3 * c.z;
+                    // A face pointing down is where an upward line enters.
+                    hits[j * nx + i].push((z, nz < 0.0));
+                }
+            }
+        }
+        let intervals = hits
+            .into_iter()
+            .map(|mut h| {
+                h.sort_by(|p, q| p.0.total_cmp(&q.0));
+                let mut out = Vec::new();
+                let mut depth = 0i32;
+                let mut start = 0.0;
+                for (z, enter) in h {
+                    if enter {
+                        if depth == 0 {
+                            start = z;
+                        }
+                        depth += 1;
+                    } else if depth > 0 {
+                        depth -= 1;
+                        if depth == 0 && z > start {
+                            out.push([start, z]);
+                        }
+                    }
+                }
+                out
+            })
+            .collect();
+        Columns {
+            x0,
+            y0,
+            cell,
+            nx,
+            ny,
+            intervals,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::{check_solid, cuboid, cylinder_between, Axis};
+
+    #[test]
+    fn sweeping_a_cylinder_down_gives_its_shadow_volume() {
+        // A horizontal cylinder swept down to z = -10: its lower half plus
+        // the box under it, r·2r·... = the closed form of a half-disc plus a
+        // rectangle, times the length.
+        let r = 2.0;
+        let c = cylinder_between(Axis::Y, Point3::new(0.0, 0.0, 0.0), r, 0.0, 5.0).unwrap();
+        let d = Dir {
+            axis: 2,
+            sign: -1.0,
+        };
+        let s = sweep(&c, d, -10.0, |_| true).unwrap();
+        check_solid("sweep", &s).unwrap();
+        let n = crate::geometry::segments_for_radius(r) as f64;
+        let polygon = 0.5 * n * r * r * (std::f64::consts::TAU / n).sin();
+        // The polygon has a vertex at each side, so the swept profile is the
+        // upper half polygon plus the 2r x 10 rectangle.
+        let expected = (0.5 * polygon + 2.0 * r * 10.0) * 5.0;
+        assert!(
+            (s.signed_volume() - expected).abs() < 1e-6,
+            "{} vs {expected}",
+            s.signed_volume()
+        );
+    }
+
+    #[test]
+    fn point_in_solid_by_ray_parity() {
+        let b = cuboid(Point3::new(0.0, 0.0, 0.0), Point3::new(4.0, 4.0, 6.0)).unwrap();
+        let hole = cuboid(Point3::new(1.0, -1.0, 2.0), Point3::new(3.0, 5.0, 4.0)).unwrap();
+        let m = crate::geometry::difference(&b, &hole).unwrap();
+        assert!(contains(&m, &Point3::new(0.5, 2.0, 3.0)));
+        assert!(!contains(&m, &Point3::new(2.0, 2.0, 3.0)));
+    }
+}
