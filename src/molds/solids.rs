@@ -433,6 +433,10 @@ pub fn first_hit(mesh: &Mesh, o: &Point3<f64>, dir: &Vector3<f64>) -> Option<(f6
     best
 }
 
+/// Crossings of one column line closer than this and in the same sense
+/// are one crossing, mm (triangles sharing the edge the line meets).
+const CROSSING_DEDUP_MM: f64 = 1e-9;
+
 /// The z intervals of a closed solid along vertical lines over a grid:
 /// for each column (row-major, `nx` per row, centres at
 /// `x0 + (i + ½)·cell`, `y0 + (j + ½)·cell`), the sorted `[z_in, z_out]`
@@ -469,10 +473,13 @@ impl Columns {
             min: Point3::origin(),
             max: Point3::origin(),
         });
-        // A small irrational shift keeps column lines off vertices and
-        // edges that sit on round coordinates.
-        let shift = cell * 0.013_579;
-        let (x0, y0) = (b.min.x - cell + shift, b.min.y - cell + shift);
+        // Small irrational shifts, different along x and y, keep column
+        // lines off vertices and edges that sit on round coordinates or
+        // on the diagonals of square faces.
+        let (x0, y0) = (
+            b.min.x - cell + cell * 0.013_579,
+            b.min.y - cell + cell * 0.027_183,
+        );
         let nx = ((b.max.x - x0) / cell).ceil() as usize + 1;
         let ny = ((b.max.y - y0) / cell).ceil() as usize + 1;
         let mut hits: Vec<Vec<(f64, bool)>> = vec![Vec::new(); nx * ny];
@@ -510,7 +517,12 @@ impl Columns {
         let intervals = hits
             .into_iter()
             .map(|mut h| {
-                h.sort_by(|p, q| p.0.total_cmp(&q.0));
+                // Entries before exits at one height (a line grazing a
+                // silhouette enters and leaves there), and one crossing
+                // where a line meets an edge or vertex that several
+                // triangles of one face share (each of them reports it).
+                h.sort_by(|p, q| p.0.total_cmp(&q.0).then(q.1.cmp(&p.1)));
+                h.dedup_by(|q, p| q.1 == p.1 && (q.0 - p.0).abs() <= CROSSING_DEDUP_MM);
                 let mut out = Vec::new();
                 let mut depth = 0i32;
                 let mut start = 0.0;
@@ -569,6 +581,36 @@ mod tests {
             "{} vs {expected}",
             s.signed_volume()
         );
+    }
+
+    #[test]
+    fn columns_over_a_slot_give_two_intervals_and_beside_it_one() {
+        // A cube with a through slot across y: lines over the slot pass
+        // the floor and the ceiling (two intervals), lines beside it one,
+        // wherever they meet the triangulation's shared edges.
+        let b = cuboid(Point3::new(0.0, 0.0, 0.0), Point3::new(10.0, 10.0, 10.0)).unwrap();
+        let slot = cuboid(Point3::new(3.0, -1.0, 4.0), Point3::new(7.0, 11.0, 6.0)).unwrap();
+        let m = crate::geometry::difference(&b, &slot).unwrap();
+        let cols = Columns::of(&m, 0.5);
+        let mut over = 0;
+        for (k, iv) in cols.intervals.iter().enumerate() {
+            let (x, y) = cols.center(k);
+            let inside = (0.0..10.0).contains(&x) && (0.0..10.0).contains(&y);
+            let expected: Vec<[f64; 2]> = if !inside {
+                vec![]
+            } else if (3.0..7.0).contains(&x) {
+                over += 1;
+                vec![[0.0, 4.0], [6.0, 10.0]]
+            } else {
+                vec![[0.0, 10.0]]
+            };
+            assert_eq!(iv.len(), expected.len(), "column at ({x}, {y}): {iv:?}");
+            for (a, e) in iv.iter().zip(&expected) {
+                let close = (a[0] - e[0]).abs() < 1e-9 && (a[1] - e[1]).abs() < 1e-9;
+                assert!(close, "({x}, {y}): {iv:?}");
+            }
+        }
+        assert!(over > 100, "the grid covers the slot");
     }
 
     #[test]
