@@ -61,6 +61,76 @@ pub fn welded(mesh: &Mesh) -> Mesh {
     }
 }
 
+/// Area below which a triangle of a piece counts as degenerate, mm² (the
+/// watertightness check's limit).
+const DEGENERATE_AREA_MM2: f64 = 1e-12;
+
+/// `mesh` without the zero-area "cap" triangles the kernel leaves where a
+/// cut passes through an edge (a vertex lying on the triangle's longest
+/// edge): each cap and the triangle across that edge become the two
+/// halves of the latter, split at the cap's vertex. The surface, the
+/// volume and the edge pairing are unchanged; a cap whose neighbour the
+/// split would leave degenerate too is left as it is (the check reports it).
+pub fn without_caps(mesh: &Mesh) -> Mesh {
+    use std::collections::HashMap;
+    let mut m = mesh.clone();
+    for _pass in 0..8 {
+        let area = |m: &Mesh, t: usize| 0.5 * m.triangle_normal(t).norm();
+        let mut by_edge: HashMap<(u32, u32), usize> = HashMap::new();
+        for (t, tri) in m.triangles.iter().enumerate() {
+            for k in 0..3 {
+                by_edge.insert((tri[k], tri[(k + 1) % 3]), t);
+            }
+        }
+        let mut touched = vec![false; m.triangles.len()];
+        let mut changed = false;
+        for t in 0..m.triangles.len() {
+            if touched[t] || area(&m, t) >= DEGENERATE_AREA_MM2 {
+                continue;
+            }
+            let tri = m.triangles[t];
+            let len = |k: usize| {
+                (m.vertices[tri[(k + 1) % 3] as usize] - m.vertices[tri[k] as usize]).norm()
+            };
+            let k = (0..3)
+                .max_by(|&i, &j| len(i).total_cmp(&len(j)))
+                .unwrap_or(0);
+            let (a, b, c) = (tri[k], tri[(k + 1) % 3], tri[(k + 2) % 3]);
+            let Some(&q) = by_edge.get(&(b, a)) else {
+                continue;
+            };
+            if touched[q] {
+                continue;
+            }
+            let d = m.triangles[q]
+                .into_iter()
+                .find(|&v| v != a && v != b)
+                .unwrap_or(a);
+            if c == d || by_edge.contains_key(&(c, d)) || by_edge.contains_key(&(d, c)) {
+                continue; // the new edge c-d exists already: splitting would over-share it
+            }
+            let halves = [[b, c, d], [c, a, d]];
+            let pts = |h: [u32; 3]| h.map(|v| m.vertices[v as usize]);
+            let ok = halves.iter().all(|&h| {
+                let [p, q2, r] = pts(h);
+                0.5 * (q2 - p).cross(&(r - p)).norm() >= DEGENERATE_AREA_MM2
+            });
+            if !ok {
+                continue;
+            }
+            m.triangles[t] = halves[0];
+            m.triangles[q] = halves[1];
+            touched[t] = true;
+            touched[q] = true;
+            changed = true;
+        }
+        if !changed {
+            break;
+        }
+    }
+    m
+}
+
 /// A principal direction: axis index and sign.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Dir {
@@ -611,6 +681,32 @@ mod tests {
             }
         }
         assert!(over > 100, "the grid covers the slot");
+    }
+
+    #[test]
+    fn a_cap_triangle_is_split_away_keeping_the_solid() {
+        // A box with one top face edge split by a midpoint c (a cap: the
+        // zero-area triangle a-b-c with c on a-b) becomes a clean solid of
+        // the same volume.
+        let mut m = cuboid(Point3::new(0.0, 0.0, 0.0), Point3::new(2.0, 3.0, 4.0)).unwrap();
+        // Triangle 0 (a, b, x) becomes (a, c, x) and (c, b, x) with c the
+        // midpoint of a-b, and the cap (a, b, c) closes the gap: it pairs
+        // a->b with the neighbour's b->a and its other edges with the two
+        // new triangles.
+        let [a, b, x] = m.triangles[0];
+        let mid =
+            Point3::from((m.vertices[a as usize].coords + m.vertices[b as usize].coords) / 2.0);
+        m.vertices.push(mid);
+        let c = (m.vertices.len() - 1) as u32;
+        m.triangles[0] = [a, c, x];
+        m.triangles.push([c, b, x]);
+        m.triangles.push([a, b, c]);
+        assert!(check_solid("capped", &m).is_err(), "the cap is degenerate");
+        let v = m.signed_volume();
+        let clean = without_caps(&m);
+        check_solid("clean", &clean).unwrap();
+        assert!((clean.signed_volume() - v).abs() < 1e-12);
+        assert!((v - 24.0).abs() < 1e-12);
     }
 
     #[test]
