@@ -131,6 +131,67 @@ pub fn without_caps(mesh: &Mesh) -> Mesh {
     m
 }
 
+/// Edges shorter than this are collapsed when they make a zero-area
+/// "needle" triangle, mm: far below the tooling's tolerances.
+const NEEDLE_EDGE_MM: f64 = 1e-4;
+
+/// `mesh` with the zero-area "needle" triangles (two vertices within
+/// [`NEEDLE_EDGE_MM`]) removed by collapsing their short edge, each
+/// collapse kept only when the mesh stays closed and consistently wound
+/// (the link condition); then [`without_caps`].
+pub fn without_slivers(mesh: &Mesh) -> Mesh {
+    let mut m = without_caps(mesh);
+    for _pass in 0..4 {
+        let mut changed = false;
+        let mut t = 0;
+        while t < m.triangles.len() {
+            if 0.5 * m.triangle_normal(t).norm() >= DEGENERATE_AREA_MM2 {
+                t += 1;
+                continue;
+            }
+            let tri = m.triangles[t];
+            let short = (0..3).map(|k| (tri[k], tri[(k + 1) % 3])).find(|&(a, b)| {
+                (m.vertices[a as usize] - m.vertices[b as usize]).norm() < NEEDLE_EDGE_MM
+            });
+            if let Some((keep, gone)) = short {
+                let triangles: Vec<[u32; 3]> = m
+                    .triangles
+                    .iter()
+                    .map(|t| t.map(|v| if v == gone { keep } else { v }))
+                    .filter(|t| t[0] != t[1] && t[1] != t[2] && t[2] != t[0])
+                    .collect();
+                let trial = Mesh::new(m.vertices.clone(), triangles);
+                if closed_and_consistent(&trial) {
+                    m = trial;
+                    changed = true;
+                    continue;
+                }
+            }
+            t += 1;
+        }
+        m = without_caps(&m);
+        if !changed {
+            break;
+        }
+    }
+    m
+}
+
+/// Every directed edge once, with its reverse (closed, consistently wound).
+fn closed_and_consistent(m: &Mesh) -> bool {
+    let mut directed: Vec<(u32, u32)> = m
+        .triangles
+        .iter()
+        .flat_map(|t| (0..3).map(move |k| (t[k], t[(k + 1) % 3])))
+        .collect();
+    directed.sort_unstable();
+    let unique = directed.windows(2).all(|w| w[0] != w[1]);
+    unique
+        && directed
+            .iter()
+            .all(|&(a, b)| directed.binary_search(&(b, a)).is_ok())
+}
+
 /// A principal direction: axis index and sign.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Dir {

@@ -197,7 +197,7 @@ pub(super) fn piece(
     pull: Dir,
     machine_from: Dir,
 ) -> MoldPiece {
-    let mesh = super::solids::without_caps(&mesh);
+    let mesh = super::solids::without_slivers(&mesh);
     let bb = mesh.aabb().unwrap_or(Aabb {
         min: Point3::origin(),
         max: Point3::origin(),
