@@ -131,12 +131,14 @@ fn rs274(program: &str, table: &str) -> Result<String, String> {
     );
     std::fs::write(&ngc, program).unwrap();
     std::fs::write(&tbl, table).unwrap();
-    // Run inside that directory too: rs274 keeps its parameter file
-    // (rs274ngc.var) in the working directory, which parallel calls would
-    // otherwise share (a tool table read mid-write showed as "tool not
-    // found" under load).
+    // Run inside that directory, with HOME there too: rs274 keeps its
+    // parameter file (rs274ngc.var) in the working directory and maps the
+    // tool table into $HOME/.tool.mmap (LinuxCNC 2.9 tooldata_mmap.cc), both
+    // of which parallel calls would otherwise share: one call's table then
+    // shows in another as "Requested tool 6 not found in the tool table".
     let run = std::process::Command::new("rs274")
         .current_dir(&dir)
+        .env("HOME", &dir)
         .arg("-t")
         .arg(&tbl)
         .arg("-g")
@@ -151,7 +153,8 @@ fn rs274(program: &str, table: &str) -> Result<String, String> {
         Ok(canon)
     } else {
         Err(format!(
-            "{} {}",
+            "{} (stdout: {} stderr: {})",
+            run.status,
             String::from_utf8_lossy(&run.stdout),
             String::from_utf8_lossy(&run.stderr)
         ))
@@ -203,7 +206,9 @@ fn rs274_rejects_a_broken_program() {
     )
     .unwrap();
     let p = &set.pieces[0];
-    assert!(rs274(&p.program, &p.tool_table).is_ok());
+    if let Err(e) = rs274(&p.program, &p.tool_table) {
+        panic!("rs274 refused the planned program: {e}");
+    }
     // The first feed move without its feed rate, and no program end.
     let broken = p
         .program
