@@ -31,9 +31,15 @@ fn aabb(b: &BoxPlan) -> Aabb {
 /// A pocket: the component box grown by the clearance, opened up to above
 /// the casing top so it can be molded from +z.
 fn pocket(body: &BoxPlan, l: &Layout) -> BoxPlan {
-    let mut p = body.grown(l.clearance);
-    p.z[1] = l.z[1] + OVERSHOOT_MM;
-    p
+    open_to_top(&body.grown(l.clearance), l)
+}
+
+/// A pocket box opened up to above the casing top.
+fn open_to_top(p: &BoxPlan, l: &Layout) -> BoxPlan {
+    BoxPlan {
+        z: [p.z[0], l.z[1] + OVERSHOOT_MM],
+        ..*p
+    }
 }
 
 fn hole(h: &HolePlan) -> Result<Mesh, GeometryError> {
@@ -124,7 +130,7 @@ fn lug_bands(l: &Layout) -> [[f64; 2]; 2] {
 
 fn servo_cuts(s: &ServoPlan, l: &Layout) -> Result<Vec<Mesh>, GeometryError> {
     let mut cuts = vec![
-        block(&pocket(&s.body, l))?,
+        block(&open_to_top(&s.pocket, l))?,
         block(&s.horn_recess)?,
         block(&s.rod_notch)?,
     ];
@@ -141,7 +147,7 @@ fn servo_features(prefix: &str, s: &ServoPlan, l: &Layout) -> Vec<Feature> {
         feature(
             &format!("{prefix}_servo_pocket"),
             FeatureKind::Molded,
-            aabb(&pocket(&s.body, l)),
+            aabb(&open_to_top(&s.pocket, l)),
             None,
         ),
         feature(

@@ -95,7 +95,7 @@ fn component(
     carrier: Carrier,
     envelope: Mesh,
     body: &BoxPlan,
-    l: &Layout,
+    pocket: &BoxPlan,
     mass_g: f64,
 ) -> PlacedComponent {
     PlacedComponent {
@@ -105,7 +105,7 @@ fn component(
         carrier,
         envelope,
         body: aabb(body),
-        pocket: aabb(&body.grown(l.clearance)),
+        pocket: aabb(pocket),
         mass_kg: mass_g * 1e-3,
     }
 }
@@ -128,7 +128,7 @@ pub(super) fn place(l: &Layout, d: &ResolvedDesign) -> Result<Vec<PlacedComponen
             Carrier::Casing1,
             servo_envelope(&l.servo_pitch)?,
             &l.servo_pitch.body,
-            l,
+            &l.servo_pitch.pocket,
             d.servo.mass_g,
         ),
         component(
@@ -138,7 +138,7 @@ pub(super) fn place(l: &Layout, d: &ResolvedDesign) -> Result<Vec<PlacedComponen
             Carrier::Casing1,
             block(&l.battery)?,
             &l.battery,
-            l,
+            &l.battery.grown(l.clearance),
             d.battery.mass_g,
         ),
         component(
@@ -148,7 +148,7 @@ pub(super) fn place(l: &Layout, d: &ResolvedDesign) -> Result<Vec<PlacedComponen
             Carrier::Casing2,
             servo_envelope(&l.servo_yaw)?,
             &l.servo_yaw.body,
-            l,
+            &l.servo_yaw.pocket,
             d.servo.mass_g,
         ),
         component(
@@ -158,7 +158,7 @@ pub(super) fn place(l: &Layout, d: &ResolvedDesign) -> Result<Vec<PlacedComponen
             Carrier::Casing2,
             block(&l.board)?,
             &l.board,
-            l,
+            &l.board.grown(l.clearance),
             d.board.mass_g,
         ),
         component(
@@ -168,7 +168,7 @@ pub(super) fn place(l: &Layout, d: &ResolvedDesign) -> Result<Vec<PlacedComponen
             Carrier::Casing2,
             union_all(&[block(sw)?, lever])?,
             sw,
-            l,
+            &sw.grown(l.clearance),
             d.switch.mass_g,
         ),
     ])

@@ -115,6 +115,9 @@ pub struct HolePlan {
 pub struct ServoPlan {
     /// Case body.
     pub body: BoxPlan,
+    /// The body's pocket: the body grown by the clearance, from the casing
+    /// floor up (a servo seated above the floor hangs on its ears).
+    pub pocket: BoxPlan,
     /// The two ears.
     pub ears: [BoxPlan; 2],
     /// Centre of the circle the horn's ball-link centre turns on.
@@ -262,7 +265,7 @@ fn lightening_cuts(l: &Layout, site: &LighteningSite, m: f64, cutter: f64) -> Ve
     let floor_top = l.z[0] + l.wall;
     let top = l.z[1] + 1.0;
     let horn = s.horn_dir;
-    let servo_pocket = s.body.grown(c);
+    let servo_pocket = s.pocket;
     // A y range `a..b` from the centre line on one side (+1 the horn's),
     // as a sorted pair; empty (dropped below) when `a >= b`.
     let side = |sign: f64, a: f64, b: f64| {
@@ -482,7 +485,9 @@ struct ServoSite {
     /// Horn direction at neutral along y.
     horn_dir: f64,
     /// Case bottom z.
-    bottom: f64,
+    seat: f64,
+    /// Floor top z (the pocket's bottom).
+    floor: f64,
     /// Lever ball centres over the sized range, in this casing's frame.
     lever_path: Vec<[f64; 3]>,
     /// The casing's end face distance from the joint centre.
@@ -509,11 +514,13 @@ fn servo_plan(
     let body = BoxPlan {
         x: [x0, x0 + len],
         y: [y_off - 0.5 * wid, y_off + 0.5 * wid],
-        z: [site.bottom, site.bottom + hgt],
+        z: [site.seat, site.seat + hgt],
     };
+    let mut pocket_box = body.grown(c);
+    pocket_box.z[0] = site.floor;
     let ear_z = [
-        site.bottom + s.ear_underside_z_mm,
-        site.bottom + s.ear_underside_z_mm + s.ear_thickness_mm,
+        site.seat + s.ear_underside_z_mm,
+        site.seat + s.ear_underside_z_mm + s.ear_thickness_mm,
     ];
     let ears = [[x0 - over, x0], [x0 + len, x0 + len + over]].map(|x| BoxPlan {
         x,
@@ -533,7 +540,7 @@ fn servo_plan(
     } else {
         x0 + s.shaft_from_near_end_mm
     };
-    let spline_top = site.bottom + s.shaft_top_z_mm;
+    let spline_top = site.seat + s.shaft_top_z_mm;
     let shaft = [xs, y_off, spline_top - BALL_OFFSET_MM];
     let travel = s.travel_deg.to_radians();
     let horn: Vec<[f64; 3]> = (-20..=20)
@@ -580,8 +587,10 @@ fn servo_plan(
             } else {
                 b.y[1] + grow
             };
+            let x = [b.x[0] - grow, b.x[1] + grow];
+            let inner = notch_inner_edge(inner, x, &pocket_box, site.horn_dir, d.wall_mm);
             BoxPlan {
-                x: [b.x[0] - grow, b.x[1] + grow],
+                x,
                 y: sorted(inner, site.horn_dir * outside),
                 z: [b.z[0] - grow, site.top + 1.0],
             }
@@ -590,6 +599,7 @@ fn servo_plan(
     };
     ServoPlan {
         body,
+        pocket: pocket_box,
         ears,
         shaft,
         spline_top,
@@ -598,6 +608,34 @@ fn servo_plan(
         horn_recess,
         rod_notch,
         holes,
+    }
+}
+
+/// The rod notch's inner edge (y), given the edge the rod's sweep needs:
+/// where that would leave a web thinner than a wall between the notch and
+/// the servo pocket beside it (a narrow servo standing against the far
+/// wall), the notch runs into the pocket instead, as it does beside a
+/// wider servo; a web that thin could not be milled into the mold, and
+/// carries nothing the ears and the far wall do not.
+fn notch_inner_edge(
+    inner: f64,
+    notch_x: [f64; 2],
+    pocket: &BoxPlan,
+    horn_dir: f64,
+    wall: f64,
+) -> f64 {
+    let near_face = if horn_dir > 0.0 {
+        pocket.y[1]
+    } else {
+        pocket.y[0]
+    };
+    let web = horn_dir * (inner - near_face);
+    let beside = notch_x[0] < pocket.x[1] && notch_x[1] > pocket.x[0];
+    if beside && web > 0.0 && web < wall {
+        // 1 mm into the pocket, so the two cuts share no face.
+        near_face - horn_dir
+    } else {
+        inner
     }
 }
 
@@ -722,13 +760,23 @@ pub fn layout(d: &ResolvedDesign) -> Layout {
         BOSS_LENGTH_MM + SOCKET_CLEARANCE_MM,
     );
     let head_x = row2.x + t + socket.1;
+    // The pitch servo hangs on its ears as high as the casing allows, its
+    // horn just under the top. Pitching down (the gait lifts the head) drops
+    // the horn ball while the lever ball stays just above casing 2's upper
+    // lug: the rod only clears that lug while it still climbs from the lever
+    // ball to the horn, so the higher the horn, the farther the joint pitches
+    // down (a 17 mm servo on the floor lets its rod meet the lug at 27 deg).
+    // The yaw rod meets no such obstacle, so the yaw servo stays on the
+    // floor.
+    let pitch_seat = z_top - c - HORN_THICKNESS_MM - s.shaft_top_z_mm;
     let servo_pitch = servo_plan(
         d,
         ServoSite {
             pocket_x: pitch_x,
             toward_joint: 1.0,
             horn_dir: -1.0,
-            bottom,
+            seat: pitch_seat,
+            floor: floor_top,
             lever_path: lever_path(lever_pitch, 1, max_deg),
             face: d1,
             top: z_top,
@@ -743,7 +791,8 @@ pub fn layout(d: &ResolvedDesign) -> Layout {
             pocket_x: yaw_x,
             toward_joint: -1.0,
             horn_dir: 1.0,
-            bottom,
+            seat: bottom,
+            floor: floor_top,
             lever_path: lever_path(lever_yaw, 2, max_deg),
             face: d2,
             top: z_top,

@@ -134,7 +134,9 @@ pub struct PlacedComponent {
     pub envelope: Mesh,
     /// The main body box, mm (what the mass model fills).
     pub body: Aabb,
-    /// The pocket's main box, mm (body plus the clearance each side).
+    /// The pocket's main box, mm (body plus the clearance each side; a
+    /// servo hanging on its ears above the floor has its pocket down to the
+    /// floor).
     pub pocket: Aabb,
     /// Mass, kg.
     pub mass_kg: f64,
