@@ -16,6 +16,10 @@
 //!   horizontal plane at the top of its pocket, in a recess open to the top.
 //!   At neutral each horn points across the body (pitch horn to -y, yaw horn
 //!   to +y): its ball link moves along x, as the lever point does.
+//!   The pitch servo hangs on its ears with its horn just under the casing
+//!   top (its pocket still runs down to the floor), so the pitch rod climbs
+//!   from its lever ball and clears casing 2's upper lug when the joint
+//!   pitches down, whatever the servo's height.
 //! - The lever arm is as short as the lugs allow (lug face, a gap, the ball);
 //!   the horn arm is that over the drive ratio travel / (range + margin), so
 //!   the servo's travel covers the sized range.
