@@ -8,7 +8,8 @@
 //! the pitch rod sloped down from the horn and met casing 2's upper lug when
 //! the joint pitched down (hs40 at 27 deg, es08ma2 at 43 deg, against 45);
 //! and a narrow one left a web under a wall between its pocket and the rod
-//! notch (hs40, 0.46 mm).
+//! notch (hs40, 0.46 mm). The pitch servo now hangs as high as its rod
+//! needs (`parts::layout`), the horn never above the casing top.
 
 use modgen::catalog::load_builtin;
 use modgen::checks::{linkage, range_of_motion, walls, CheckOptions, CheckResult};

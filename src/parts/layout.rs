@@ -16,10 +16,9 @@
 //!   horizontal plane at the top of its pocket, in a recess open to the top.
 //!   At neutral each horn points across the body (pitch horn to -y, yaw horn
 //!   to +y): its ball link moves along x, as the lever point does.
-//!   The pitch servo hangs on its ears with its horn just under the casing
-//!   top (its pocket still runs down to the floor), so the pitch rod climbs
-//!   from its lever ball and clears casing 2's upper lug when the joint
-//!   pitches down, whatever the servo's height.
+//!   A short pitch servo hangs on its ears above the floor (its pocket still
+//!   runs down to it), as high as its rod needs to clear casing 2's upper
+//!   lug when the joint pitches down, its horn at most just under the top.
 //! - The lever arm is as short as the lugs allow (lug face, a gap, the ball);
 //!   the horn arm is that over the drive ratio travel / (range + margin), so
 //!   the servo's travel covers the sized range.
@@ -662,6 +661,123 @@ fn lever_path(p: [f64; 3], axis: usize, max_deg: f64) -> Vec<[f64; 3]> {
         .collect()
 }
 
+/// A yoke lug of the other half seen by a rod: a disc of radius `r` about
+/// that half's pin axis (z here), between heights `z`.
+struct LugDisc {
+    r: f64,
+    z: [f64; 2],
+}
+
+impl LugDisc {
+    /// Distance from `q` to the disc (0 inside).
+    fn distance(&self, q: [f64; 3]) -> f64 {
+        let radial = ((q[0] * q[0] + q[1] * q[1]).sqrt() - self.r).max(0.0);
+        let axial = (q[2] - self.z[1]).max(self.z[0] - q[2]).max(0.0);
+        radial.hypot(axial)
+    }
+}
+
+/// `v` turned by `t` radians about y (the pitch axis).
+fn turned_about_y(v: [f64; 3], t: f64) -> [f64; 3] {
+    let (s, c) = t.sin_cos();
+    [v[0] * c + v[2] * s, v[1], -v[0] * s + v[2] * c]
+}
+
+/// Nearest distance of the pitch rod to casing 2's upper lug with the joint
+/// pitched by every angle up to ±`max_deg` (0.5 deg steps) the servo's
+/// travel reaches, the horn turned to the angle that keeps the rod at its
+/// neutral length (the circle-sphere intersection nearest neutral). The rod
+/// runs between its ball links, short of each ball centre by the ball
+/// radius, as in the range-of-motion check. Casing 1 (the horn) turns by θ
+/// about y; the lever ball on casing 2 stands still.
+fn pitch_rod_lug_distance(
+    s: &ServoPlan,
+    travel_deg: f64,
+    lever: [f64; 3],
+    lug: &LugDisc,
+    max_deg: f64,
+) -> f64 {
+    let (c, r, hd) = (s.shaft, s.horn_r, s.horn_dir);
+    let horn_ball = |a: f64| [c[0] - hd * r * a.sin(), c[1] + hd * r * a.cos(), c[2]];
+    let length = dist(horn_ball(0.0), lever);
+    let mut nearest = f64::INFINITY;
+    for sign in [-1.0, 1.0] {
+        for i in 0..=(2.0 * max_deg).ceil() as usize {
+            let th = sign * (0.5 * i as f64).min(max_deg).to_radians();
+            // The lever ball in casing 1's frame, and the horn angle a with
+            // |horn_ball(a) - p| = length: with e = c - p,
+            // hd (e_y cos a - e_x sin a) = (length² - |e|² - r²) / 2r.
+            let p = turned_about_y(lever, -th);
+            let e = [c[0] - p[0], c[1] - p[1], c[2] - p[2]];
+            let k = (length * length - dot(e, e) - r * r) / (2.0 * r * hd);
+            let m = e[0].hypot(e[1]);
+            if k.abs() > m {
+                break; // past a toggle: the linkage stops the joint first
+            }
+            let psi = (-e[0]).atan2(e[1]);
+            let a = [psi + (k / m).acos(), psi - (k / m).acos()]
+                .map(|a| {
+                    (a + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU)
+                        - std::f64::consts::PI
+                })
+                .into_iter()
+                .fold(f64::NAN, |b, a| {
+                    if b.is_nan() || a.abs() < b.abs() {
+                        a
+                    } else {
+                        b
+                    }
+                });
+            if a.abs() > travel_deg.to_radians() {
+                break; // the servo's travel stops the joint first
+            }
+            let h = turned_about_y(horn_ball(a), th);
+            let u = [0, 1, 2].map(|j| (h[j] - lever[j]) / length);
+            let span = length - 2.0 * BALL_RADIUS_MM;
+            for k in 0..=64 {
+                let t = BALL_RADIUS_MM + span * k as f64 / 64.0;
+                nearest = nearest.min(lug.distance([0, 1, 2].map(|j| lever[j] + t * u[j])));
+            }
+        }
+    }
+    nearest - 0.5 * ROD_DIAMETER_MM
+}
+
+/// How far above the floor the pitch servo must hang for its rod to clear
+/// casing 2's upper lug over ±`max_deg`: the lowest rise in 0.1 mm steps,
+/// at most `highest`. The margin is in angle (`max_deg` is the corner
+/// range, the required range plus the corner margin), not a distance: the
+/// rod meets the lug's rim almost tangentially, so its distance grows by
+/// only about 0.15 mm per mm of rise (0.06 mm at 46.5 deg on the floor for
+/// the hs55, touching at 47.3 deg).
+fn pitch_servo_rise(
+    on_floor: &ServoPlan,
+    travel_deg: f64,
+    lever: [f64; 3],
+    lug: &LugDisc,
+    max_deg: f64,
+    highest: f64,
+) -> f64 {
+    let steps = (highest.max(0.0) / 0.1).floor() as usize;
+    (0..=steps)
+        .map(|i| 0.1 * i as f64)
+        .find(|&rise| {
+            let mut s = on_floor.clone();
+            s.shaft[2] += rise;
+            pitch_rod_lug_distance(&s, travel_deg, lever, lug, max_deg) > 0.0
+        })
+        .unwrap_or(highest.max(0.0))
+}
+
+fn dist(a: [f64; 3], b: [f64; 3]) -> f64 {
+    let d = [a[0] - b[0], a[1] - b[1], a[2] - b[2]];
+    dot(d, d).sqrt()
+}
+
+fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
 /// Lays out the module for a resolved design.
 pub fn layout(d: &ResolvedDesign) -> Layout {
     let c = d.component_clearance_mm;
@@ -764,27 +880,48 @@ pub fn layout(d: &ResolvedDesign) -> Layout {
         BOSS_LENGTH_MM + SOCKET_CLEARANCE_MM,
     );
     let head_x = row2.x + t + socket.1;
-    // The pitch servo hangs on its ears as high as the casing allows, its
-    // horn just under the top. Pitching down (the gait lifts the head) drops
-    // the horn ball while the lever ball stays just above casing 2's upper
-    // lug: the rod only clears that lug while it still climbs from the lever
-    // ball to the horn, so the higher the horn, the farther the joint pitches
-    // down (a 17 mm servo on the floor lets its rod meet the lug at 27 deg).
-    // The yaw rod meets no such obstacle, so the yaw servo stays on the
-    // floor.
-    let pitch_seat = z_top - c - HORN_THICKNESS_MM - s.shaft_top_z_mm;
+    // The pitch servo hangs on its ears as high as its rod needs. Pitching
+    // down drops the horn ball while the lever ball stays just above casing
+    // 2's upper lug: the rod clears that lug only while it climbs steeply
+    // enough from the lever ball to the horn, so a short servo on the floor
+    // lets its rod meet the lug early (hs40 at 27 deg). Too high a horn
+    // steepens the rod at positive pitch instead (the transmission angle
+    // falls), so the servo rises only as far as the lug needs, at most until
+    // its horn is just under the casing top. The yaw rod meets no such
+    // obstacle, so the yaw servo stays on the floor.
+    let pitch_site = |seat: f64| ServoSite {
+        pocket_x: pitch_x,
+        toward_joint: 1.0,
+        horn_dir: -1.0,
+        seat,
+        floor: floor_top,
+        lever_path: lever_path(lever_pitch, 1, max_deg),
+        face: d1,
+        top: z_top,
+    };
+    let on_floor = servo_plan(
+        d,
+        pitch_site(bottom),
+        width_in,
+        width,
+        horn(lever_arm_pitch),
+    );
+    let lug = LugDisc {
+        r: lug_r,
+        z: [lug_inner, lug_top],
+    };
+    let highest = z_top - c - HORN_THICKNESS_MM - s.shaft_top_z_mm;
+    let rise = pitch_servo_rise(
+        &on_floor,
+        s.travel_deg,
+        lever_pitch,
+        &lug,
+        corner_deg,
+        highest - bottom,
+    );
     let servo_pitch = servo_plan(
         d,
-        ServoSite {
-            pocket_x: pitch_x,
-            toward_joint: 1.0,
-            horn_dir: -1.0,
-            seat: pitch_seat,
-            floor: floor_top,
-            lever_path: lever_path(lever_pitch, 1, max_deg),
-            face: d1,
-            top: z_top,
-        },
+        pitch_site(bottom + rise),
         width_in,
         width,
         horn(lever_arm_pitch),
