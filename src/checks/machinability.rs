@@ -139,76 +139,227 @@ pub fn rest_material(hf: &HeightField, r_fit: f64, r_cover: f64) -> Vec<f64> {
 
 /// Per cell: material a flat end mill leaves and material a ball end mill
 /// of the same radius leaves, mm (as [`rest_material`]).
+///
+/// Both passes go over the disc a row pair (`dj = ±d`) at a time, nearest
+/// first. Each grid row's extreme over the row's span (`|di| <= w`) comes
+/// from one sliding-window pass ([`row_window`], O(1) per cell), which
+/// gives the flat end mill exactly and bounds the ball's row: a row whose
+/// bound cannot beat the cell's value so far is skipped, the others are
+/// scanned cell by cell. The result is exactly the direct definition's
+/// (floating-point rounding is monotone, so the bounds hold as computed).
 pub fn rest_material_by_shape(hf: &HeightField, r_fit: f64, r_cover: f64) -> (Vec<f64>, Vec<f64>) {
-    let disc = |r: f64| {
-        let k = (r / hf.cell).floor() as i64;
-        let mut offsets: Vec<(i64, i64, f64)> = Vec::new();
-        for dj in -k..=k {
-            for di in -k..=k {
-                let d2 = ((di * di + dj * dj) as f64) * hf.cell * hf.cell;
-                if d2 <= r * r {
-                    offsets.push((di, dj, (r * r - d2).sqrt()));
-                }
-            }
-        }
-        (k, offsets)
-    };
-    let (k_fit, fit) = disc(r_fit);
-    let (k_cover, cover) = disc(r_cover);
-    let r = r_fit;
-    let (nx, ny) = (hf.nx as i64, hf.ny as i64);
+    let fit = DiscRows::new(r_fit, hf.cell);
+    let cover = DiscRows::new(r_cover, hf.cell);
     let g = &hf.height;
-    let mut flat_t = vec![f64::NEG_INFINITY; g.len()];
-    let mut ball_c = vec![f64::NEG_INFINITY; g.len()];
     // Where the material is level over a square window, the tools rest on
     // it and leave nothing: skip the disc loops there (most of a mold).
-    let level_k = level_over_square(hf, k_fit as usize);
-    let level_2k = level_over_square(hf, (k_fit + k_cover) as usize);
-    for j in 0..ny {
-        for i in 0..nx {
-            let idx = (j * nx + i) as usize;
-            if level_k[idx] {
-                flat_t[idx] = g[idx];
-                ball_c[idx] = g[idx] + r;
-                continue;
-            }
-            let (mut f, mut b) = (f64::NEG_INFINITY, f64::NEG_INFINITY);
-            for &(di, dj, bump) in &fit {
-                let (ii, jj) = (i + di, j + dj);
-                if ii < 0 || jj < 0 || ii >= nx || jj >= ny {
-                    continue;
-                }
-                let h = g[(jj * nx + ii) as usize];
-                f = f.max(h);
-                b = b.max(h + bump);
-            }
-            flat_t[(j * nx + i) as usize] = f;
-            ball_c[(j * nx + i) as usize] = b;
+    let level_k = level_over_square(hf, fit.k);
+    let level_2k = level_over_square(hf, fit.k + cover.k);
+    let mut flat_t = vec![f64::NEG_INFINITY; g.len()];
+    let mut ball_c = vec![f64::NEG_INFINITY; g.len()];
+    for idx in 0..g.len() {
+        if level_k[idx] {
+            flat_t[idx] = g[idx];
+            ball_c[idx] = g[idx] + r_fit;
         }
     }
+    // The tool tip over each cell: the highest material under the disc
+    // (flat) and the ball centre resting on it.
+    fit.sweep(hf, g, &level_k, Extreme::Max, |idx, flat, ball| {
+        flat_t[idx] = flat_t[idx].max(flat);
+        let bound = ball(ball_c[idx]);
+        ball_c[idx] = ball_c[idx].max(bound);
+    });
     let mut left_flat = vec![0.0; g.len()];
     let mut left_ball = vec![0.0; g.len()];
-    for j in 0..ny {
-        for i in 0..nx {
-            if level_2k[(j * nx + i) as usize] {
-                continue;
-            }
-            let (mut f, mut b) = (f64::INFINITY, f64::INFINITY);
-            for &(di, dj, bump) in &cover {
-                let (ii, jj) = (i + di, j + dj);
-                if ii < 0 || jj < 0 || ii >= nx || jj >= ny {
-                    continue;
-                }
-                let q = (jj * nx + ii) as usize;
-                f = f.min(flat_t[q]);
-                b = b.min(ball_c[q] - bump);
-            }
-            let idx = (j * nx + i) as usize;
-            left_flat[idx] = (f - g[idx]).max(0.0);
-            left_ball[idx] = (b - g[idx]).max(0.0);
+    let mut flat_cut = vec![f64::INFINITY; g.len()];
+    let mut ball_cut = vec![f64::INFINITY; g.len()];
+    // What the tool cuts down to: the lowest tip over the cover disc.
+    cover.sweep_pair(hf, (&flat_t, &ball_c), &level_2k, |idx, flat, ball| {
+        flat_cut[idx] = flat_cut[idx].min(flat);
+        let bound = ball(ball_cut[idx]);
+        ball_cut[idx] = ball_cut[idx].min(bound);
+    });
+    for idx in 0..g.len() {
+        if !level_2k[idx] {
+            left_flat[idx] = (flat_cut[idx] - g[idx]).max(0.0);
+            left_ball[idx] = (ball_cut[idx] - g[idx]).max(0.0);
         }
     }
     (left_flat, left_ball)
+}
+
+/// Which extreme a pass over the disc takes.
+#[derive(Clone, Copy, PartialEq)]
+enum Extreme {
+    Max,
+    Min,
+}
+
+/// A disc of grid cells (every offset `(di, dj)` whose centre lies within
+/// `r`), stored as one row `|di| <= w` per `dj`, with the ball end mill's
+/// height `sqrt(r² - d²)` at each offset.
+struct DiscRows {
+    /// Half-width in cells along y (and the widest row's along x).
+    k: usize,
+    /// Per `dj` from `-k` to `k`: the row's half-width `w` and its bumps
+    /// for `di` from `-w` to `w`.
+    rows: Vec<(usize, Vec<f64>)>,
+}
+
+impl DiscRows {
+    fn new(r: f64, cell: f64) -> DiscRows {
+        let k = (r / cell).floor().max(0.0) as i64;
+        let rows = (-k..=k)
+            .map(|dj| {
+                let inside = |di: i64| ((di * di + dj * dj) as f64) * cell * cell <= r * r;
+                let w = (0..=k).take_while(|&di| inside(di)).last().unwrap_or(0);
+                let bumps = (-w..=w)
+                    .map(|di| (r * r - ((di * di + dj * dj) as f64) * cell * cell).sqrt())
+                    .collect();
+                (w as usize, bumps)
+            })
+            .collect();
+        DiscRows {
+            k: k as usize,
+            rows,
+        }
+    }
+
+    /// The max pass over `values` (see [`rest_material_by_shape`]): for
+    /// each cell not `skip`ped and each row pair, `visit(idx, flat, ball)`
+    /// with the row's flat maximum and a function that, given the cell's
+    /// ball value so far, returns the row's ball maximum `max(h + bump)` or
+    /// that value when the row cannot exceed it.
+    fn sweep(
+        &self,
+        hf: &HeightField,
+        values: &[f64],
+        skip: &[bool],
+        extreme: Extreme,
+        visit: impl FnMut(usize, f64, &dyn Fn(f64) -> f64),
+    ) {
+        self.pass(hf, values, values, skip, extreme, visit);
+    }
+
+    /// The min pass: the flat minimum of `flat` and the ball minimum
+    /// `min(ball - bump)` per row pair.
+    fn sweep_pair(
+        &self,
+        hf: &HeightField,
+        (flat, ball): (&[f64], &[f64]),
+        skip: &[bool],
+        visit: impl FnMut(usize, f64, &dyn Fn(f64) -> f64),
+    ) {
+        self.pass(hf, flat, ball, skip, Extreme::Min, visit);
+    }
+
+    fn pass(
+        &self,
+        hf: &HeightField,
+        flat: &[f64],
+        ball: &[f64],
+        skip: &[bool],
+        extreme: Extreme,
+        mut visit: impl FnMut(usize, f64, &dyn Fn(f64) -> f64),
+    ) {
+        let (nx, ny) = (hf.nx, hf.ny);
+        let (mut flat_win, mut ball_win) = (Vec::new(), Vec::new());
+        let mut last_w = None;
+        for d in 0..=self.k {
+            let (w, bumps) = &self.rows[self.k + d];
+            if last_w != Some(*w) {
+                row_window(flat, nx, *w, extreme, &mut flat_win);
+                if !std::ptr::eq(flat, ball) {
+                    row_window(ball, nx, *w, extreme, &mut ball_win);
+                }
+                last_w = Some(*w);
+            }
+            let ball_win: &[f64] = if std::ptr::eq(flat, ball) {
+                &flat_win
+            } else {
+                &ball_win
+            };
+            let bump0 = bumps[*w];
+            for j in 0..ny {
+                let rows = [j + d, j.wrapping_sub(d)];
+                for jj in rows.iter().take(if d == 0 { 1 } else { 2 }).copied() {
+                    if jj >= ny {
+                        continue;
+                    }
+                    for i in 0..nx {
+                        let idx = j * nx + i;
+                        if skip[idx] {
+                            continue;
+                        }
+                        let q = jj * nx + i;
+                        let row_ball = |so_far: f64| -> f64 {
+                            let lo = i.saturating_sub(*w);
+                            let hi = (i + w).min(nx - 1);
+                            let from = lo + w - i;
+                            let cells = &ball[jj * nx + lo..=jj * nx + hi];
+                            let bs = &bumps[from..from + cells.len()];
+                            match extreme {
+                                Extreme::Max => {
+                                    if ball_win[q] + bump0 <= so_far {
+                                        return so_far;
+                                    }
+                                    cells.iter().zip(bs).fold(so_far, |b, (h, u)| b.max(h + u))
+                                }
+                                Extreme::Min => {
+                                    if ball_win[q] - bump0 >= so_far {
+                                        return so_far;
+                                    }
+                                    cells.iter().zip(bs).fold(so_far, |b, (h, u)| b.min(h - u))
+                                }
+                            }
+                        };
+                        visit(idx, flat_win[q], &row_ball);
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// Per cell of each grid row (rows of `nx` in `values`): the extreme of the
+/// cells `|di| <= w` along the row, clipped at its ends, into `out`. Van
+/// Herk / Gil-Werman: the row padded by `w` neutral cells each side, split
+/// into blocks of the window's length, with running extremes forward and
+/// backward in each block; a window then spans at most two blocks.
+fn row_window(values: &[f64], nx: usize, w: usize, extreme: Extreme, out: &mut Vec<f64>) {
+    let (pad, pick): (f64, fn(f64, f64) -> f64) = match extreme {
+        Extreme::Max => (f64::NEG_INFINITY, f64::max),
+        Extreme::Min => (f64::INFINITY, f64::min),
+    };
+    let len = 2 * w + 1;
+    let padded_len = nx + 2 * w;
+    let mut row = vec![pad; padded_len];
+    let (mut fwd, mut bwd) = (vec![pad; padded_len], vec![pad; padded_len]);
+    out.clear();
+    out.resize(values.len(), pad);
+    for (src, dst) in values.chunks(nx).zip(out.chunks_mut(nx)) {
+        row[w..w + nx].copy_from_slice(src);
+        for x in 0..padded_len {
+            fwd[x] = if x % len == 0 {
+                row[x]
+            } else {
+                pick(fwd[x - 1], row[x])
+            };
+        }
+        for x in (0..padded_len).rev() {
+            let block_end = x % len == len - 1 || x == padded_len - 1;
+            bwd[x] = if block_end {
+                row[x]
+            } else {
+                pick(bwd[x + 1], row[x])
+            };
+        }
+        for (i, o) in dst.iter_mut().enumerate() {
+            // Window on the padded row: [i, i + 2w].
+            *o = pick(bwd[i], fwd[i + 2 * w]);
+        }
+    }
 }
 
 /// Per cell: true when every cell within `k` cells along x and y (the
@@ -570,6 +721,99 @@ mod tests {
 
     fn field(mesh: &Mesh, half: MoldHalf) -> HeightField {
         mold_height_field(mesh, 0.0, half, 0.1, 4.0)
+    }
+
+    /// The rest material by direct definition: every offset of the disc
+    /// visited with a bounds test (the form the row spans replace).
+    fn rest_by_definition(hf: &HeightField, r_fit: f64, r_cover: f64) -> (Vec<f64>, Vec<f64>) {
+        let disc = |r: f64| {
+            let k = (r / hf.cell).floor() as i64;
+            let mut o = Vec::new();
+            for dj in -k..=k {
+                for di in -k..=k {
+                    let d2 = ((di * di + dj * dj) as f64) * hf.cell * hf.cell;
+                    if d2 <= r * r {
+                        o.push((di, dj, (r * r - d2).sqrt()));
+                    }
+                }
+            }
+            o
+        };
+        let (nx, ny) = (hf.nx as i64, hf.ny as i64);
+        let g = &hf.height;
+        let at =
+            |i: i64, j: i64| (i >= 0 && j >= 0 && i < nx && j < ny).then(|| (j * nx + i) as usize);
+        let mut ft = vec![f64::NEG_INFINITY; g.len()];
+        let mut bc = vec![f64::NEG_INFINITY; g.len()];
+        for j in 0..ny {
+            for i in 0..nx {
+                for &(di, dj, bump) in &disc(r_fit) {
+                    if let Some(q) = at(i + di, j + dj) {
+                        let p = (j * nx + i) as usize;
+                        ft[p] = ft[p].max(g[q]);
+                        bc[p] = bc[p].max(g[q] + bump);
+                    }
+                }
+            }
+        }
+        let (mut lf, mut lb) = (vec![0.0; g.len()], vec![0.0; g.len()]);
+        for j in 0..ny {
+            for i in 0..nx {
+                let (mut f, mut b) = (f64::INFINITY, f64::INFINITY);
+                for &(di, dj, bump) in &disc(r_cover) {
+                    if let Some(q) = at(i + di, j + dj) {
+                        f = f.min(ft[q]);
+                        b = b.min(bc[q] - bump);
+                    }
+                }
+                let p = (j * nx + i) as usize;
+                lf[p] = (f - g[p]).max(0.0);
+                lb[p] = (b - g[p]).max(0.0);
+            }
+        }
+        (lf, lb)
+    }
+
+    #[test]
+    fn row_spans_leave_exactly_the_material_the_disc_definition_leaves() {
+        // A rough field (pseudo-random steps up to 3 mm, level patches
+        // between) over which the skipped level windows and the clipped
+        // spans at the edges are both exercised.
+        let (nx, ny) = (61usize, 47usize);
+        let mut seed = 12345u64;
+        let height = (0..nx * ny)
+            .map(|k| {
+                seed = seed
+                    .wrapping_mul(6364136223846793005)
+                    .wrapping_add(1442695040888963407);
+                let (i, j) = (k % nx, k / nx);
+                if (i / 12 + j / 12) % 2 == 0 {
+                    1.0
+                } else {
+                    ((seed >> 33) % 30) as f64 * 0.1
+                }
+            })
+            .collect();
+        let hf = HeightField {
+            x0: 0.0,
+            y0: 0.0,
+            cell: 0.1,
+            nx,
+            ny,
+            height,
+        };
+        for (r_fit, r_cover) in [(0.45, 0.65), (1.4875, 1.6875), (0.05, 0.15)] {
+            let fast = rest_material_by_shape(&hf, r_fit, r_cover);
+            let slow = rest_by_definition(&hf, r_fit, r_cover);
+            assert_eq!(fast.0, slow.0, "flat, r {r_fit}");
+            assert_eq!(fast.1, slow.1, "ball, r {r_fit}");
+            // (A disc of one cell, r 0.05, cuts everything it fits over.)
+            let left = fast.0.iter().chain(&fast.1).filter(|&&v| v > 0.0).count();
+            assert!(
+                r_fit < 0.1 || left > 0,
+                "nothing left over the rough field, r {r_fit}"
+            );
+        }
     }
 
     #[test]
