@@ -209,3 +209,15 @@ fn mass_feeds_never_panic_and_every_rejection_is_one_line() {
     let reached = run("mass_feed", bodies::mass_feed, 300);
     assert_past_parser("mass_feed", &reached, 0.1);
 }
+
+#[test]
+fn sweep_grid_files_never_panic_and_every_rejection_is_one_line() {
+    let reached = run("sweep_grid_toml", bodies::sweep_grid_toml, 600);
+    assert_past_parser("sweep_grid_toml", &reached, 0.1);
+}
+
+#[test]
+fn sweep_csvs_read_back_byte_stable_and_merge_or_say_why() {
+    let reached = run("sweep_csv", bodies::sweep_csv, 400);
+    assert_past_parser("sweep_csv", &reached, 0.1);
+}

@@ -200,3 +200,75 @@ pub fn mass_feed(data: &[u8]) -> Reached {
         Ok(_) => Reached::Accepted,
     }
 }
+
+/// A sweep grid file (`modgen sweep --grid FILE.toml`): parsed, filled
+/// with the reference design's values where a key is missing (as the CLI
+/// does with no flags), validated, and its names looked up in the built-in
+/// catalog; an accepted grid then yields its first and last designs and
+/// its shards.
+pub fn sweep_grid_toml(data: &[u8]) -> Reached {
+    use modgen::sweep::{GridFile, Shard, SweepGrid};
+    let Ok(text) = std::str::from_utf8(data) else {
+        return Reached::NotText;
+    };
+    let file = match GridFile::from_toml(text) {
+        Err(e) => return assert_message("grid file", &e, 0),
+        Ok(f) => f,
+    };
+    let names = |v: Option<Vec<String>>, d: &str| v.unwrap_or_else(|| vec![d.to_string()]);
+    let grid = SweepGrid {
+        servos: names(file.servos, "hs55"),
+        batteries: names(file.batteries, "lipo-2s-145"),
+        materials: names(file.materials, "ie-72dc"),
+        gait_angles_deg: file.gait_angles_deg.unwrap_or_else(|| vec![45.0]),
+        step_times_s: file.step_times_s.unwrap_or_else(|| vec![1.0]),
+    };
+    if let Err(e) = grid.validate() {
+        return assert_message("grid validate", &e.to_string(), 1);
+    }
+    let c = builtin();
+    let known = grid.servos.iter().all(|n| c.servos.contains_key(n))
+        && grid.batteries.iter().all(|n| c.batteries.contains_key(n))
+        && grid.materials.iter().all(|n| c.materials.contains_key(n));
+    if !known {
+        return Reached::Rejected(2);
+    }
+    let n = grid.len();
+    assert!(n > 0, "a validated grid is never empty");
+    assert_eq!(grid.point(0).index, 0);
+    assert_eq!(grid.point(n - 1).index, n - 1);
+    if n <= 10_000 {
+        let halves: usize = ["1/2", "2/2"]
+            .iter()
+            .map(|s| grid.points(Shard::parse(s).expect("a valid shard")).len())
+            .sum();
+        assert_eq!(halves, n, "two shards cover the grid once");
+    }
+    Reached::Accepted
+}
+
+/// A shard's `reports/sweep.csv` as `modgen sweep --merge` reads it: rows
+/// read back write the same bytes again, and merging them as one shard
+/// either succeeds or says in one line what is missing or doubled.
+pub fn sweep_csv(data: &[u8]) -> Reached {
+    use modgen::sweep::{merge_rows, read_sweep_csv, sweep_csv};
+    let Ok(text) = std::str::from_utf8(data) else {
+        return Reached::NotText;
+    };
+    let rows = match read_sweep_csv(text) {
+        Err(e) => return assert_message("sweep csv", &e, 0),
+        Ok(r) => r,
+    };
+    let once = sweep_csv(&rows).expect("rows read from a CSV write back");
+    let again = read_sweep_csv(&once).expect("a written CSV reads back");
+    assert_eq!(
+        sweep_csv(&again).expect("rows read back write again"),
+        once,
+        "a CSV read back must write the same bytes"
+    );
+    let total = rows.len();
+    match merge_rows(vec![rows], total) {
+        Err(e) => assert_message("sweep merge", &e.to_string(), 1),
+        Ok(_) => Reached::Accepted,
+    }
+}

@@ -106,8 +106,7 @@ fn input(field: &str, value: impl std::fmt::Display, allowed: &str) -> CliError 
 fn read_grid_file(path: &Path) -> Result<GridFile, CliError> {
     let text = std::fs::read_to_string(path)
         .map_err(|e| input("grid", path.display(), &format!("a readable file ({e})")))?;
-    toml::from_str(&text).map_err(|e| {
-        let first = e.message().lines().next().unwrap_or("").to_string();
+    GridFile::from_toml(&text).map_err(|first| {
         input(
             "grid",
             path.display(),

@@ -37,6 +37,14 @@ pub struct GridFile {
     pub step_times_s: Option<Vec<f64>>,
 }
 
+impl GridFile {
+    /// A grid file's text parsed; the error is the TOML parser's first
+    /// line (the CLI names the file and the keys around it).
+    pub fn from_toml(text: &str) -> Result<GridFile, String> {
+        toml::from_str(text).map_err(|e| e.message().lines().next().unwrap_or("").to_string())
+    }
+}
+
 /// One design of the grid.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct DesignPoint {
