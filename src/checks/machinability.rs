@@ -142,7 +142,7 @@ pub fn rest_material(hf: &HeightField, r_fit: f64, r_cover: f64) -> Vec<f64> {
 ///
 /// Both passes go over the disc a row pair (`dj = ±d`) at a time, nearest
 /// first. Each grid row's extreme over the row's span (`|di| <= w`) comes
-/// from one sliding-window pass ([`row_window`], O(1) per cell), which
+/// from one sliding-window pass (`row_window`, O(1) per cell), which
 /// gives the flat end mill exactly and bounds the ball's row: a row whose
 /// bound cannot beat the cell's value so far is skipped, the others are
 /// scanned cell by cell. The result is exactly the direct definition's
