@@ -165,7 +165,7 @@ pub fn rest_material_by_shape(hf: &HeightField, r_fit: f64, r_cover: f64) -> (Ve
     }
     // The tool tip over each cell: the highest material under the disc
     // (flat) and the ball centre resting on it.
-    fit.sweep(hf, g, &level_k, Extreme::Max, |idx, flat, ball| {
+    fit.pass(hf, g, g, &level_k, Extreme::Max, |idx, flat, ball| {
         flat_t[idx] = flat_t[idx].max(flat);
         let bound = ball(ball_c[idx]);
         ball_c[idx] = ball_c[idx].max(bound);
@@ -175,11 +175,18 @@ pub fn rest_material_by_shape(hf: &HeightField, r_fit: f64, r_cover: f64) -> (Ve
     let mut flat_cut = vec![f64::INFINITY; g.len()];
     let mut ball_cut = vec![f64::INFINITY; g.len()];
     // What the tool cuts down to: the lowest tip over the cover disc.
-    cover.sweep_pair(hf, (&flat_t, &ball_c), &level_2k, |idx, flat, ball| {
-        flat_cut[idx] = flat_cut[idx].min(flat);
-        let bound = ball(ball_cut[idx]);
-        ball_cut[idx] = ball_cut[idx].min(bound);
-    });
+    cover.pass(
+        hf,
+        &flat_t,
+        &ball_c,
+        &level_2k,
+        Extreme::Min,
+        |idx, flat, ball| {
+            flat_cut[idx] = flat_cut[idx].min(flat);
+            let bound = ball(ball_cut[idx]);
+            ball_cut[idx] = ball_cut[idx].min(bound);
+        },
+    );
     for idx in 0..g.len() {
         if !level_2k[idx] {
             left_flat[idx] = (flat_cut[idx] - g[idx]).max(0.0);
@@ -226,34 +233,12 @@ impl DiscRows {
         }
     }
 
-    /// The max pass over `values` (see [`rest_material_by_shape`]): for
-    /// each cell not `skip`ped and each row pair, `visit(idx, flat, ball)`
-    /// with the row's flat maximum and a function that, given the cell's
-    /// ball value so far, returns the row's ball maximum `max(h + bump)` or
-    /// that value when the row cannot exceed it.
-    fn sweep(
-        &self,
-        hf: &HeightField,
-        values: &[f64],
-        skip: &[bool],
-        extreme: Extreme,
-        visit: impl FnMut(usize, f64, &dyn Fn(f64) -> f64),
-    ) {
-        self.pass(hf, values, values, skip, extreme, visit);
-    }
-
-    /// The min pass: the flat minimum of `flat` and the ball minimum
-    /// `min(ball - bump)` per row pair.
-    fn sweep_pair(
-        &self,
-        hf: &HeightField,
-        (flat, ball): (&[f64], &[f64]),
-        skip: &[bool],
-        visit: impl FnMut(usize, f64, &dyn Fn(f64) -> f64),
-    ) {
-        self.pass(hf, flat, ball, skip, Extreme::Min, visit);
-    }
-
+    /// One pass over the disc (see [`rest_material_by_shape`]): for each
+    /// cell not `skip`ped and each row pair, `visit(idx, flat, ball)` with
+    /// the row's flat extreme of `flat` and a function that, given the
+    /// cell's ball value so far, returns the row's ball extreme of `ball`
+    /// (`max(h + bump)` or `min(h - bump)`), or that value when the row's
+    /// bound says it cannot beat it.
     fn pass(
         &self,
         hf: &HeightField,
