@@ -6,7 +6,7 @@ use thiserror::Error;
 #[derive(Debug, Error, Clone, PartialEq)]
 pub enum CatalogError {
     /// A catalog file could not be read.
-    #[error("catalog: cannot read '{path}': {reason}")]
+    #[error("catalog: cannot read '{}': {reason}", one_line(path))]
     Read {
         /// The file.
         path: String,
@@ -14,7 +14,7 @@ pub enum CatalogError {
         reason: String,
     },
     /// A catalog file is not valid TOML or does not match the schema.
-    #[error("catalog: '{path}' is malformed: {reason}")]
+    #[error("catalog: '{}' is malformed: {}", one_line(path), one_line(reason))]
     Malformed {
         /// The file (or `built-in`).
         path: String,
@@ -22,7 +22,7 @@ pub enum CatalogError {
         reason: String,
     },
     /// An entry has a bad value.
-    #[error("catalog: {kind} '{name}': field '{field}' = {value}: {allowed}")]
+    #[error("catalog: {kind} '{}': field '{}' = {}: {allowed}", one_line(name), one_line(field), one_line(value))]
     BadValue {
         /// servo, battery, …
         kind: &'static str,
@@ -36,7 +36,7 @@ pub enum CatalogError {
         allowed: String,
     },
     /// No entry of that name.
-    #[error("{field}: unknown {kind} '{name}'; known: {known}")]
+    #[error("{field}: unknown {kind} '{}'; known: {}", one_line(name), one_line(known))]
     Unknown {
         /// The design field that named it (e.g. `servo`).
         field: &'static str,
@@ -47,4 +47,40 @@ pub enum CatalogError {
         /// Comma-separated known names.
         known: String,
     },
+}
+
+/// `text` as one line: control characters (a newline or tab inside a quoted
+/// TOML name, say) are written as escapes, so an error that quotes what the
+/// user gave still prints as the CLI's one-line message.
+pub fn one_line(text: &str) -> std::borrow::Cow<'_, str> {
+    let unsafe_char = |c: char| c.is_control() || c == '\u{2028}' || c == '\u{2029}';
+    if !text.chars().any(unsafe_char) {
+        return std::borrow::Cow::Borrowed(text);
+    }
+    let mut out = String::with_capacity(text.len() + 8);
+    for c in text.chars() {
+        if unsafe_char(c) {
+            out.extend(c.escape_default());
+        } else {
+            out.push(c);
+        }
+    }
+    std::borrow::Cow::Owned(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_name_with_a_newline_prints_on_one_line() {
+        let e = CatalogError::Unknown {
+            field: "servo",
+            kind: "servo",
+            name: "\"\nrvo = \"".into(),
+            known: "hs55".into(),
+        };
+        assert_eq!(e.to_string(), "servo: unknown servo '\"\\nrvo = \"'; known: hs55");
+        assert_eq!(one_line("hs55"), "hs55");
+    }
 }

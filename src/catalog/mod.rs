@@ -13,7 +13,7 @@ mod load;
 mod pairing;
 mod types;
 
-pub use error::CatalogError;
+pub use error::{one_line, CatalogError};
 pub use load::{
     estimable_fields, load_builtin, load_with_user_file, parse_catalog, MATERIAL_KINDS,
 };

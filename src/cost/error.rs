@@ -1,12 +1,13 @@
 //! Errors of the cost stage: bad rates and quantities, named for the user.
 
+use crate::catalog::one_line;
 use thiserror::Error;
 
 /// Why the cost could not be computed.
 #[derive(Debug, Error, Clone, PartialEq)]
 pub enum CostError {
     /// A catalog rate that the cost model does not know.
-    #[error("rate '{name}': unknown rate; known: {known}")]
+    #[error("rate '{}': unknown rate; known: {known}", one_line(name))]
     UnknownRate {
         /// The rate's name as given.
         name: String,

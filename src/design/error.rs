@@ -1,12 +1,13 @@
 //! The error of design resolution.
 
+use crate::catalog::one_line;
 use thiserror::Error;
 
 /// A bad design input: names the field, the value and what is allowed.
 #[derive(Debug, Error, Clone, PartialEq)]
 pub enum DesignError {
     /// A value outside what is allowed.
-    #[error("{field} = {value}: {allowed}")]
+    #[error("{} = {}: {allowed}", one_line(field), one_line(value))]
     BadValue {
         /// The design field (flag or design-file key).
         field: String,
@@ -16,7 +17,7 @@ pub enum DesignError {
         allowed: String,
     },
     /// The design file could not be read or parsed.
-    #[error("design file '{path}': {reason}")]
+    #[error("design file '{}': {}", one_line(path), one_line(reason))]
     File {
         /// The file.
         path: String,

@@ -1,13 +1,14 @@
 //! Errors of the sweep stage: a bad grid, shard or merge input. A design
 //! that fails inside the grid is not an error but a row with its reason.
 
+use crate::catalog::one_line;
 use thiserror::Error;
 
 /// Bad sweep input; each names the field, the value and what is allowed.
 #[derive(Debug, Error, Clone, PartialEq)]
 pub enum SweepError {
     /// A parameter outside what is allowed.
-    #[error("{field} = {value}: {allowed}")]
+    #[error("{} = {}: {allowed}", one_line(field), one_line(value))]
     BadValue {
         /// The flag or grid-file key.
         field: String,
