@@ -433,7 +433,13 @@ impl BuildOutput {
         mut self,
         opts: &crate::molds::MoldOptions,
     ) -> Result<Self, crate::molds::MoldError> {
-        self.molds = Some(crate::molds::build_molds(&self.design, &self.parts, opts)?);
+        let set = crate::molds::build_molds(&self.design, &self.parts, opts)?;
+        // The mold checks go into the design checks' report, as their own rows.
+        if let Some(checks) = &mut self.checks {
+            checks.checks.extend(set.checks.iter().cloned());
+            checks.all_pass = checks.checks.iter().all(|c| c.pass);
+        }
+        self.molds = Some(set);
         Ok(self)
     }
 

@@ -89,7 +89,31 @@ fn reference_meets_the_envelope_targets() {
     // bom.json, cost.json and report.pdf.
     // ... and the gait hand-off: gait_trajectory.csv/.json and the
     // firmware's servo_table.csv, gait_table.h, firmware.json.
-    assert_eq!(doc["written"].as_array().unwrap().len(), 17);
+    // Below molds/: one STL per mold piece and the manifest, then the CNC
+    // programs of the milled pieces with the tool table and toolpaths.json.
+    let written: Vec<&str> = doc["written"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| p.as_str().unwrap())
+        .collect();
+    let in_molds = |p: &&str| {
+        std::path::Path::new(p)
+            .parent()
+            .is_some_and(|d| d.ends_with("molds"))
+    };
+    assert_eq!(written.iter().filter(|p| !in_molds(p)).count(), 17);
+    let manifest: Value =
+        serde_json::from_slice(&std::fs::read(dir.join("molds/manifest.json")).unwrap()).unwrap();
+    for m in manifest["molds"].as_array().unwrap() {
+        for p in m["pieces"].as_array().unwrap() {
+            let stl = format!("molds/{}", p["file"].as_str().unwrap());
+            assert!(
+                written.iter().any(|w| w.ends_with(&stl)),
+                "{stl} not written"
+            );
+        }
+    }
     assert!(
         doc["checks"].as_array().unwrap().len() > 20,
         "the checks are part of the build output"

@@ -108,6 +108,9 @@ fn every_row_equals_building_that_design_alone() {
             "--step-time",
             &r["step_time_s"],
             "--no-fixes",
+            // A sweep row evaluates the design; its tooling is generated
+            // once a design is chosen.
+            "--no-molds",
         ]));
         let s = &b["summary"];
         let num = |k: &str| r[k].parse::<f64>().unwrap();

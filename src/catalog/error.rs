@@ -22,7 +22,12 @@ pub enum CatalogError {
         reason: String,
     },
     /// An entry has a bad value.
-    #[error("catalog: {kind} '{}': field '{}' = {}: {allowed}", one_line(name), one_line(field), one_line(value))]
+    #[error(
+        "catalog: {kind} '{}': field '{}' = {}: {allowed}",
+        one_line(name),
+        one_line(field),
+        one_line(value)
+    )]
     BadValue {
         /// servo, battery, …
         kind: &'static str,
@@ -36,7 +41,11 @@ pub enum CatalogError {
         allowed: String,
     },
     /// No entry of that name.
-    #[error("{field}: unknown {kind} '{}'; known: {}", one_line(name), one_line(known))]
+    #[error(
+        "{field}: unknown {kind} '{}'; known: {}",
+        one_line(name),
+        one_line(known)
+    )]
     Unknown {
         /// The design field that named it (e.g. `servo`).
         field: &'static str,
@@ -80,7 +89,10 @@ mod tests {
             name: "\"\nrvo = \"".into(),
             known: "hs55".into(),
         };
-        assert_eq!(e.to_string(), "servo: unknown servo '\"\\nrvo = \"'; known: hs55");
+        assert_eq!(
+            e.to_string(),
+            "servo: unknown servo '\"\\nrvo = \"'; known: hs55"
+        );
         assert_eq!(one_line("hs55"), "hs55");
     }
 }

@@ -529,6 +529,48 @@ struct Reach {
     reach_mm: f64,
 }
 
+/// Area of `hf` that neither a flat nor a ball end mill of
+/// `cutter_diameter_mm` reaching `reach_mm` cuts to within
+/// [`LEFT_TOLERANCE_MM`], mm², and the centre of the deepest such cell
+/// (x, y, height). The same analysis as the design check, for a surface
+/// given directly (a mold piece in its machining frame).
+pub fn unreached_area_mm2(
+    hf: &HeightField,
+    cutter_diameter_mm: f64,
+    reach_mm: f64,
+) -> (f64, Option<[f64; 3]>) {
+    let cutters: Vec<Reach> = [false, true]
+        .into_iter()
+        .map(|ball| Reach {
+            name: String::new(),
+            diameter_mm: cutter_diameter_mm,
+            ball,
+            reach_mm,
+        })
+        .collect();
+    let (reached, depth) = reached_cells(hf, &cutters);
+    let mut area = 0.0;
+    let mut worst: Option<(f64, usize)> = None;
+    for k in 0..depth.len() {
+        if reached.iter().any(|r| r[k]) {
+            continue;
+        }
+        area += hf.cell * hf.cell;
+        if worst.is_none_or(|(d, _)| depth[k] > d) {
+            worst = Some((depth[k], k));
+        }
+    }
+    let at = worst.map(|(_, k)| {
+        let (i, j) = (k % hf.nx, k / hf.nx);
+        [
+            hf.x0 + i as f64 * hf.cell,
+            hf.y0 + j as f64 * hf.cell,
+            hf.height[k],
+        ]
+    });
+    (area, at)
+}
+
 /// Per cutter, per cell: does the cutter reach the cell (leaves no more
 /// than [`LEFT_TOLERANCE_MM`] and the cell is within its reach)?
 fn reached_cells(hf: &HeightField, cutters: &[Reach]) -> (Vec<Vec<bool>>, Vec<f64>) {

@@ -30,7 +30,7 @@ pub mod linkage;
 pub mod machinability;
 pub mod moldability;
 pub mod range_of_motion;
-mod raycast;
+pub(crate) mod raycast;
 pub mod structure;
 pub mod walls;
 

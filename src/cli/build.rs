@@ -126,6 +126,10 @@ pub struct BuildArgs {
     /// (default: one robot's modules).
     #[arg(long, value_name = "N")]
     pub quantity: Option<u64>,
+    /// Skip the mold tooling (and so the toolpaths): parts, checks, gait
+    /// and cost only, as one row of `modgen sweep` evaluates a design.
+    #[arg(long)]
+    pub no_molds: bool,
 }
 
 /// Runs `modgen build`.
@@ -140,6 +144,13 @@ pub fn run(args: BuildArgs) -> Result<(), CliError> {
         .map_err(|e| CliError::Input(e.to_string()))?;
     let output = build(&design).map_err(|e| CliError::Failed(format!("geometry: {e}")))?;
     let output = output.checked(&opts).map_err(check_error)?;
+    let output = if args.no_molds {
+        output
+    } else {
+        output
+            .with_molds(&crate::molds::MoldOptions::from_checks(&opts))
+            .map_err(mold_error)?
+    };
     let output = output.with_gait(&loop_opts).map_err(loop_error)?;
     let output = output
         .with_firmware()
@@ -404,4 +415,13 @@ fn gait_text(stage: &GaitStage) -> String {
         }
     }
     o
+}
+
+/// A molds-stage error: a bad option is the user's (exit 2), a kernel
+/// failure is ours.
+pub(super) fn mold_error(e: crate::molds::MoldError) -> CliError {
+    match e {
+        crate::molds::MoldError::BadOption { .. } => CliError::Input(e.to_string()),
+        other => CliError::Failed(format!("molds: {other}")),
+    }
 }

@@ -154,10 +154,12 @@ pub fn molds_from_set(set: &crate::molds::MoldSet) -> Option<Vec<MoldFigures>> {
             name: m.name.clone(),
             part: m.part.file_stem().to_string(),
             cast_volume_m3: m.casting_volume_m3,
+            // Every piece is made: the milled ones get their toolpath time,
+            // the others (turned pins, pieces flagged for a second setup)
+            // keep the removal-rate estimate.
             pieces: m
                 .pieces
                 .iter()
-                .filter(|p| p.machining_side.is_some())
                 .map(|p| {
                     let s = [0, 1, 2].map(|i| p.bbox_max_mm[i] - p.bbox_min_mm[i]);
                     let box_mm3 = s[0] * s[1] * s[2];

@@ -124,14 +124,15 @@ pub fn cost_report(inp: &CostInputs) -> Result<CostReport, CostError> {
     let modules = d.modules.max(1);
     let chosen = check_quantity(u64::from(inp.quantity.unwrap_or(modules)))?;
     let parts = molded_parts(inp.parts);
-    let fallback;
-    let molds: &[MoldFigures] = match inp.molds {
-        Some(m) => m,
-        None => {
-            fallback = fallback_molds(&parts, inp.rates);
-            &fallback
+    // The molds stage's figures where it built a mold; the fallback
+    // estimate for a part it has none for (the stage-2 cross mold).
+    let mut molds: Vec<MoldFigures> = inp.molds.map(<[MoldFigures]>::to_vec).unwrap_or_default();
+    for f in fallback_molds(&parts, inp.rates) {
+        if !molds.iter().any(|m| m.part == f.part) {
+            molds.push(f);
         }
-    };
+    }
+    let molds: &[MoldFigures] = &molds;
     let items = bom_items(d, inp.parts, inp.board_parts);
     let shots = shot_costs(&parts, molds, &d.material, inp.rates);
     let mold_sets = mold_costs(molds, &d.tooling_material, inp.rates);

@@ -72,6 +72,9 @@ pub fn build_files(out: &BuildOutput) -> Result<Vec<OutputFile>, String> {
         })
         .map_err(|e| e.to_string())?,
     });
+    if let Some(set) = &out.molds {
+        files.extend(mold_files(set)?);
+    }
     if let Some(tp) = &out.toolpaths {
         for p in &tp.pieces {
             files.push(OutputFile {
@@ -89,6 +92,25 @@ pub fn build_files(out: &BuildOutput) -> Result<Vec<OutputFile>, String> {
             bytes: text.into_bytes(),
         });
     }
+    Ok(files)
+}
+
+/// One STL per mold piece and `molds/manifest.json`.
+fn mold_files(set: &crate::molds::MoldSet) -> Result<Vec<OutputFile>, String> {
+    let mut files: Vec<OutputFile> = set
+        .pieces()
+        .map(|(_, p)| OutputFile {
+            path: PathBuf::from("molds").join(format!("{}.stl", p.file_stem)),
+            bytes: stl_bytes(&p.mesh),
+        })
+        .collect();
+    let text = serde_json::to_string_pretty(&crate::molds::manifest::manifest(set))
+        .map_err(|e| e.to_string())?
+        + "\n";
+    files.push(OutputFile {
+        path: PathBuf::from("molds/manifest.json"),
+        bytes: text.into_bytes(),
+    });
     Ok(files)
 }
 

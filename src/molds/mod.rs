@@ -17,10 +17,21 @@
 //! The pieces of a mold, the cavity and the inserts tile the closed block
 //! exactly (the tests check the volume identity).
 
+mod checks;
 mod error;
+pub mod manifest;
+pub mod openings;
+mod sides;
+pub mod solids;
+mod stage1;
 mod types;
 
 pub use error::MoldError;
+pub use sides::cut_from;
+pub use stage1::{
+    stage1_mold, Stage1Input, KEY_HEIGHT_PER_CUTTER, SPRUE_DIAMETER_PER_CUTTER,
+    VENT_DIAMETER_PER_CUTTER,
+};
 pub use types::*;
 
 use crate::checks::CheckOptions;
@@ -84,9 +95,45 @@ pub fn build_molds(
     parts: &ModuleParts,
     opts: &MoldOptions,
 ) -> Result<MoldSet, MoldError> {
-    let _ = (design, parts, opts);
-    Ok(MoldSet {
-        molds: Vec::new(),
-        checks: Vec::new(),
-    })
+    let cutter = design.cutter_diameter_mm;
+    let min_margin = min_mold_margin_mm(cutter);
+    // NaN fails this test too.
+    if design.mold_margin_mm.is_nan() || design.mold_margin_mm < min_margin {
+        return Err(MoldError::BadOption {
+            field: "mold_margin_mm",
+            value: design.mold_margin_mm,
+            allowed: format!(
+                "at least {min_margin:.2} mm (a key of {KEY_DIAMETER_PER_CUTTER} cutter diameters with a cutter-wide wall each side)"
+            ),
+        });
+    }
+    if !(design.shrinkage_percent.is_finite() && (0.0..=5.0).contains(&design.shrinkage_percent)) {
+        return Err(MoldError::BadOption {
+            field: "shrinkage_percent",
+            value: design.shrinkage_percent,
+            allowed: "0 to 5 percent".into(),
+        });
+    }
+    let molds = parts
+        .casting
+        .iter()
+        .map(|plan| {
+            stage1_mold(&Stage1Input {
+                part: parts.part(plan.part),
+                plan,
+                margin_mm: design.mold_margin_mm,
+                shrinkage_percent: design.shrinkage_percent,
+                cutter_mm: cutter,
+            })
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    let checks = if opts.run_checks {
+        molds
+            .iter()
+            .flat_map(|m| checks::mold_checks(m, parts, cutter, opts))
+            .collect()
+    } else {
+        Vec::new()
+    };
+    Ok(MoldSet { molds, checks })
 }

@@ -2,7 +2,10 @@
 //! feature per line. Dimensions come from the [`Layout`].
 
 use super::layout::{BoxPlan, HolePlan, Layout, LighteningCut, ServoPlan};
-use super::model::{Feature, FeatureKind, Part, PartKind, PartingDirection};
+use super::model::{
+    CastingPlan, CoreShape, CoreSpec, DrilledHole, Feature, FeatureKind, Part, PartKind,
+    PartingDirection,
+};
 use crate::design::ResolvedDesign;
 use crate::geometry::{
     cuboid, cylinder_between, difference_all, rounded_box, union_all, Aabb, Axis, GeometryError,
@@ -84,6 +87,23 @@ fn drilled(name: &str, h: &HolePlan) -> Feature {
         hole_region(h),
         Some([Axis::X, Axis::Y, Axis::Z][h.axis]),
     )
+}
+
+fn drilled_holes(holes: &[(String, HolePlan)]) -> Vec<DrilledHole> {
+    holes
+        .iter()
+        .map(|(name, h)| {
+            let mut axis = Vector3::zeros();
+            axis[h.axis] = h.depth.signum();
+            DrilledHole {
+                feature: name.clone(),
+                axis,
+                mouth_mm: Point3::from(h.mouth),
+                diameter_mm: h.diameter,
+                depth_mm: h.depth.abs(),
+            }
+        })
+        .collect()
 }
 
 fn feature(name: &str, kind: FeatureKind, region: Aabb, axis: Option<Axis>) -> Feature {
@@ -200,7 +220,10 @@ fn bore_feature(name: &str, axis: Axis, l: &Layout) -> Feature {
 
 /// Casing half 1 (tail side): pitch servo and battery pockets, pitch yoke
 /// lugs with the pin bores, yaw lever bracket, male alignment boss.
-pub(super) fn casing_1(l: &Layout, d: &ResolvedDesign) -> Result<Part, GeometryError> {
+pub(super) fn casing_1(
+    l: &Layout,
+    d: &ResolvedDesign,
+) -> Result<(Part, CastingPlan), GeometryError> {
     let bands = lug_bands(l);
     let r_boss = l.boss.0;
     let solid = union_all(&[
@@ -228,12 +251,47 @@ pub(super) fn casing_1(l: &Layout, d: &ResolvedDesign) -> Result<Part, GeometryE
         e,
     )?);
     let holes = named_holes(&l.servo_pitch.holes, &[], l.yaw_stud);
+    let (light, light_features) = lightening(&l.lightening_1)?;
+    cuts.extend(light);
+    let molded_cuts = cuts.clone();
     for (_, h) in &holes {
         cuts.push(hole(h)?);
     }
-    let (light, light_features) = lightening(&l.lightening_1)?;
-    cuts.extend(light);
     let mesh = difference_all(&solid, &cuts)?;
+    // The pitch bores run along y through both lugs: two pins meet at the
+    // joint centre and leave through the block's two y faces.
+    let cores = [("left", -1.0), ("right", 1.0)]
+        .map(|(name, outward)| CoreSpec {
+            feature: "pitch_pin_bores".into(),
+            name: name.into(),
+            axis: Axis::Y,
+            outward,
+            shape: CoreShape::Pin {
+                centre: Point3::origin(),
+                radius_mm: l.bore_r,
+                inner_mm: 0.0,
+            },
+        })
+        .to_vec();
+    let mut open = servo_open_cuts(&l.servo_pitch, l);
+    open.push(aabb(&pocket(&l.battery, l)));
+    open.extend(open_lightening(&l.lightening_1, l));
+    // The yaw lever bracket and its pad lie below the plane: the top takes
+    // the board over them.
+    open.extend(
+        [&l.yaw_bracket, &l.yaw_bracket_pad]
+            .into_iter()
+            .filter_map(over_low),
+    );
+    let plan = CastingPlan {
+        part: PartKind::Casing1,
+        solid,
+        molded_cuts,
+        open_cuts: open,
+        under_hangs: casing_1_under_hangs(l, d.cutter_diameter_mm),
+        cores,
+        drilled: drilled_holes(&holes),
+    };
     let mut features = vec![bore_feature("pitch_pin_bores", Axis::Y, l)];
     features.extend(holes.iter().map(|(name, h)| drilled(name, h)));
     features.extend(servo_features("pitch", &l.servo_pitch, l));
@@ -244,17 +302,21 @@ pub(super) fn casing_1(l: &Layout, d: &ResolvedDesign) -> Result<Part, GeometryE
         None,
     ));
     features.extend(light_features);
-    Ok(Part {
+    let part = Part {
         kind: PartKind::Casing1,
         mesh,
         features,
         parting: stage1_parting(l),
-    })
+    };
+    Ok((part, plan))
 }
 
 /// Casing half 2 (head side): yaw servo, board and switch pockets, yaw
 /// yoke lugs with the pin bores, pitch lever bracket, female alignment socket.
-pub(super) fn casing_2(l: &Layout, d: &ResolvedDesign) -> Result<Part, GeometryError> {
+pub(super) fn casing_2(
+    l: &Layout,
+    d: &ResolvedDesign,
+) -> Result<(Part, CastingPlan), GeometryError> {
     let bands = lug_bands(l);
     let solid = union_all(&[
         body(l, l.d2, l.head_x, d)?,
@@ -283,12 +345,26 @@ pub(super) fn casing_2(l: &Layout, d: &ResolvedDesign) -> Result<Part, GeometryE
     )?);
     cuts.push(socket);
     let holes = named_holes(&l.servo_yaw.holes, &l.board_holes, l.pitch_stud);
+    let (light, light_features) = lightening(&l.lightening_2)?;
+    cuts.extend(light);
+    let molded_cuts = cuts.clone();
     for (_, h) in &holes {
         cuts.push(hole(h)?);
     }
-    let (light, light_features) = lightening(&l.lightening_2)?;
-    cuts.extend(light);
     let mesh = difference_all(&solid, &cuts)?;
+    let mut open = servo_open_cuts(&l.servo_yaw, l);
+    open.push(aabb(&pocket(&l.board, l)));
+    open.push(aabb(&pocket(&l.switch, l)));
+    open.extend(open_lightening(&l.lightening_2, l));
+    let plan = CastingPlan {
+        part: PartKind::Casing2,
+        solid,
+        molded_cuts,
+        open_cuts: open,
+        under_hangs: under_hang(&l.pitch_bracket).into_iter().collect(),
+        cores: casing_2_cores(l),
+        drilled: drilled_holes(&holes),
+    };
     // The gap between the two lugs opens towards -x only: the split core
     // that forms the bores fills it and pulls out along -x.
     let mut features = vec![bore_feature("yaw_pin_bores", Axis::Z, l)];
@@ -330,10 +406,106 @@ pub(super) fn casing_2(l: &Layout, d: &ResolvedDesign) -> Result<Part, GeometryE
         None,
     ));
     features.extend(light_features);
-    Ok(Part {
+    let part = Part {
         kind: PartKind::Casing2,
         mesh,
         features,
         parting: stage1_parting(l),
+    };
+    Ok((part, plan))
+}
+
+/// The space from the parting plane (z = 0) up to a box feature that hangs
+/// above it, reaching half a millimetre into the feature; `None` when the
+/// feature reaches down to the plane.
+fn under_hang(b: &BoxPlan) -> Option<Aabb> {
+    (b.z[0] > 0.0).then(|| Aabb {
+        min: Point3::new(b.x[0], b.y[0], 0.0),
+        max: Point3::new(b.x[1], b.y[1], b.z[0] + 0.5),
     })
+}
+
+/// The space from a box feature that stays below the parting plane (z = 0)
+/// up to the plane, reaching half a millimetre into the feature; `None`
+/// when the feature reaches up to the plane.
+fn over_low(b: &BoxPlan) -> Option<Aabb> {
+    (b.z[1] < 0.0).then(|| Aabb {
+        min: Point3::new(b.x[0], b.y[0], b.z[1] - 0.5),
+        max: Point3::new(b.x[1], b.y[1], 0.0),
+    })
+}
+
+/// Casing 1's hanging features: the yaw lever bracket and its pad, and the
+/// male alignment boss (a cylinder along x: the space under its lower half
+/// is the box from the plane to its axis, less the boss). The box is a
+/// cutter wider than the boss all round, so the parting surface meets the
+/// boss on its equator at a right angle, not in a knife edge along it.
+fn casing_1_under_hangs(l: &Layout, cutter: f64) -> Vec<Aabb> {
+    let mut out: Vec<Aabb> = [&l.yaw_bracket, &l.yaw_bracket_pad]
+        .into_iter()
+        .filter_map(under_hang)
+        .collect();
+    let r = l.boss.0 + cutter;
+    if l.align_z > 0.0 {
+        out.push(Aabb {
+            min: Point3::new(l.tail_x - l.boss.1 - cutter, -r, 0.0),
+            max: Point3::new(l.tail_x + 0.5, r, l.align_z),
+        });
+    }
+    out
+}
+
+/// Casing 2's cores: the block that fills the yoke gap between the yaw
+/// lugs (from the body face at `d2` out through the block's -x face; the
+/// yaw bores themselves run along the pull and are formed by the halves),
+/// and the pin that forms the female alignment socket (out through +x).
+fn casing_2_cores(l: &Layout) -> Vec<CoreSpec> {
+    let (r_socket, depth) = l.socket;
+    let half_y = l.lug_r + 0.2;
+    vec![
+        CoreSpec {
+            feature: "yoke_gap".into(),
+            name: "yoke".into(),
+            axis: Axis::X,
+            outward: -1.0,
+            shape: CoreShape::Slide {
+                region: Aabb {
+                    min: Point3::new(-l.lug_r - OVERSHOOT_MM, -half_y, -l.lug_inner),
+                    max: Point3::new(l.d2, half_y, l.lug_inner),
+                },
+            },
+        },
+        CoreSpec {
+            feature: "alignment_socket".into(),
+            name: "socket".into(),
+            axis: Axis::X,
+            outward: 1.0,
+            shape: CoreShape::Pin {
+                centre: Point3::new(0.0, 0.0, l.align_z),
+                radius_mm: r_socket,
+                inner_mm: l.head_x - depth,
+            },
+        },
+    ]
+}
+
+/// The boxes of a servo's cuts (pocket, ear pockets, horn recess, rod
+/// notch), all open to +z.
+fn servo_open_cuts(s: &ServoPlan, l: &Layout) -> Vec<Aabb> {
+    let mut boxes = vec![
+        aabb(&open_to_top(&s.pocket, l)),
+        aabb(&s.horn_recess),
+        aabb(&s.rod_notch),
+    ];
+    boxes.extend(s.ears.iter().map(|e| aabb(&pocket(e, l))));
+    boxes
+}
+
+/// The lightening cuts that reach the casing top (the floor windows run
+/// through the floor instead and are formed by both halves).
+fn open_lightening(cuts: &[LighteningCut], l: &Layout) -> Vec<Aabb> {
+    cuts.iter()
+        .filter(|k| k.cut.z[1] >= l.z[1])
+        .map(|k| aabb(&k.cut))
+        .collect()
 }

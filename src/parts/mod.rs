@@ -25,8 +25,8 @@ use crate::geometry::GeometryError;
 /// Builds the three parts, places the components and the push-rods.
 pub fn build_module(design: &ResolvedDesign) -> Result<ModuleParts, GeometryError> {
     let l = layout::layout(design);
-    let casing_1 = casing::casing_1(&l, design)?;
-    let casing_2 = casing::casing_2(&l, design)?;
+    let (casing_1, plan_1) = casing::casing_1(&l, design)?;
+    let (casing_2, plan_2) = casing::casing_2(&l, design)?;
     let cross = cross::cross(&l)?;
     let components = components::place(&l, design)?;
     let rods = components::push_rods(&l, design);
@@ -39,6 +39,7 @@ pub fn build_module(design: &ResolvedDesign) -> Result<ModuleParts, GeometryErro
         rods,
         horns,
         layout: components::summary(&l),
+        casting: [plan_1, plan_2],
     })
 }
 

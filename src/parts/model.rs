@@ -85,6 +85,87 @@ pub struct Part {
     pub parting: PartingDirection,
 }
 
+/// How the molds stage forms a casing half: the solid and the cuts the
+/// part was built from (so mold faces meet part faces exactly, with no
+/// re-derived dimension), which cuts are open to the top, what hangs over
+/// the parting plane, the cores and the drilled holes.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CastingPlan {
+    /// The casing half it forms.
+    pub part: PartKind,
+    /// The part's solid before any cut, mm.
+    pub solid: Mesh,
+    /// Every cut the mold forms (all but the drilled holes), mm. The part
+    /// as molded is `solid` minus these.
+    pub molded_cuts: Vec<Mesh>,
+    /// Board the top half takes below the parting plane: the cuts open to
+    /// +z (pockets, recesses, notches, side windows) and the space over a
+    /// feature that stays below the plane (a lever bracket), as boxes.
+    pub open_cuts: Vec<Aabb>,
+    /// Board the bottom half takes above the parting plane: the space
+    /// between the plane and a feature that hangs above it (a boss, a lever
+    /// bracket), as boxes from the plane up into the feature (the part is
+    /// taken out of them).
+    pub under_hangs: Vec<Aabb>,
+    /// The cores the part's undercuts need, each forming a declared feature.
+    pub cores: Vec<CoreSpec>,
+    /// The drilled holes, left solid in the mold and drilled after casting.
+    pub drilled: Vec<DrilledHole>,
+}
+
+/// A hole drilled into the cast part (not molded).
+#[derive(Debug, Clone, PartialEq)]
+pub struct DrilledHole {
+    /// The part feature, e.g. `screw_hole_1`.
+    pub feature: String,
+    /// Unit drilling direction (into the material).
+    pub axis: Vector3<f64>,
+    /// Centre of the mouth, mm.
+    pub mouth_mm: Point3<f64>,
+    /// Diameter, mm.
+    pub diameter_mm: f64,
+    /// Depth from the mouth, mm.
+    pub depth_mm: f64,
+}
+
+/// A core of a stage-1 mold: the feature it forms and its shape. A core
+/// runs from its inner end out through the block face it leaves by, along
+/// `axis` in the `outward` sense (its pull direction).
+#[derive(Debug, Clone, PartialEq)]
+pub struct CoreSpec {
+    /// The part feature it forms (a `SplitCore` or `SideCore` feature).
+    pub feature: String,
+    /// Piece name suffix, e.g. `left`.
+    pub name: String,
+    /// Axis it slides along.
+    pub axis: Axis,
+    /// +1 or -1: the sense along `axis` it leaves by.
+    pub outward: f64,
+    /// Its section.
+    pub shape: CoreShape,
+}
+
+/// The section of a core.
+#[derive(Debug, Clone, PartialEq)]
+pub enum CoreShape {
+    /// A round pin of `radius_mm` on the axis line through `centre`, from
+    /// `inner_mm` (coordinate along the axis) outwards.
+    Pin {
+        /// A point on the pin axis, mm.
+        centre: Point3<f64>,
+        /// Radius, mm (the bore's, so the faces meet exactly).
+        radius_mm: f64,
+        /// Inner end along the axis, mm.
+        inner_mm: f64,
+    },
+    /// A block: `region` across the axis; along it from the region's inner
+    /// face outwards.
+    Slide {
+        /// The block, mm; its outer end is extended to the block face.
+        region: Aabb,
+    },
+}
+
 /// Which casing half carries a component.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
 #[serde(rename_all = "snake_case")]
@@ -318,6 +399,8 @@ pub struct ModuleParts {
     pub horns: Vec<Horn>,
     /// Key dimensions.
     pub layout: ModuleLayout,
+    /// How each casing half is molded (casing 1, casing 2).
+    pub casting: [CastingPlan; 2],
 }
 
 impl ModuleParts {

@@ -202,29 +202,35 @@ fn checks_table(flow: &mut Flow, inp: &ReportInputs) {
         flow.para("Design checks: not run in this build.");
         return;
     };
-    let rows: Vec<Vec<String>> = c
-        .checks
-        .iter()
-        .map(|r| {
-            vec![
-                r.name.clone(),
-                format!("{:.3}", r.value),
-                format!("{:.3}", r.limit),
-                r.unit.to_string(),
-                if r.pass { "pass" } else { "FAIL" }.to_string(),
-                r.detail.clone(),
-            ]
-        })
-        .collect();
-    let cols = [
-        col("check", 46.0, Align::Left),
-        col("value", 17.0, Align::Right),
-        col("limit", 17.0, Align::Right),
-        col("unit", 11.0, Align::Left),
-        col("verdict", 12.0, Align::Left),
-        col("detail", BODY_W - 103.0, Align::Left),
-    ];
-    flow.table("Design checks", &cols, &rows);
+    let row = |r: &crate::checks::CheckResult| {
+        vec![
+            r.name.clone(),
+            format!("{:.3}", r.value),
+            format!("{:.3}", r.limit),
+            r.unit.to_string(),
+            if r.pass { "pass" } else { "FAIL" }.to_string(),
+            r.detail.clone(),
+        ]
+    };
+    // The mold checks name their piece (`mold_demold_stage1_casing_2_...`):
+    // their own table, with a wider name column.
+    let (mold, design): (Vec<_>, Vec<_>) =
+        c.checks.iter().partition(|r| r.name.starts_with("mold_"));
+    for (title, rows, name_w) in [("Design checks", design, 46.0), ("Mold checks", mold, 66.0)] {
+        if rows.is_empty() {
+            continue;
+        }
+        let cols = [
+            col("check", name_w, Align::Left),
+            col("value", 17.0, Align::Right),
+            col("limit", 17.0, Align::Right),
+            col("unit", 11.0, Align::Left),
+            col("verdict", 12.0, Align::Left),
+            col("detail", BODY_W - 57.0 - name_w, Align::Left),
+        ];
+        let rows: Vec<Vec<String>> = rows.into_iter().map(row).collect();
+        flow.table(title, &cols, &rows);
+    }
 }
 
 /// Drawing scales offered, drawing mm per part mm.

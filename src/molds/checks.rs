@@ -1,0 +1,328 @@
+//! The checks on every mold piece, in the design checks' form: the piece
+//! leaves the cast part along its pull without touching it, the cutter
+//! reaches every surface of it from its machining side (the machinability
+//! analysis of the design checks), no wall of it is thinner than the
+//! cutter; per mold, the pieces and the cavity tile the block with no
+//! overlap, and every declared core is formed by a piece and no piece forms
+//! an undercut the moldability check did not declare.
+
+use super::{Mold, MoldOptions, MoldPiece, PieceKind};
+use crate::checks::machinability::{mold_height_field, unreached_area_mm2, MoldHalf};
+use crate::checks::moldability::undercut_faces;
+use crate::checks::raycast::TriangleSoup;
+use crate::checks::walls::inside;
+use crate::checks::walls::wall_thickness;
+use crate::checks::{Bound, CheckResult};
+use crate::geometry::{union_all, Mesh};
+use crate::parts::{FeatureKind, ModuleParts};
+use nalgebra::{Point3, Rotation3, Vector3};
+
+/// Volume two solids may share or a tiling may miss through the kernel's
+/// rounding, mm³.
+pub const TILING_TOLERANCE_MM3: f64 = 1e-3;
+/// Ray start inside the moving solid, mm: a face sliding along a flush
+/// face of the other is then 0.1 µm from it, not on it.
+const RAY_INSET_MM: f64 = 1e-4;
+
+/// Every check of one mold.
+pub fn mold_checks(
+    mold: &Mold,
+    parts: &ModuleParts,
+    cutter_mm: f64,
+    opts: &MoldOptions,
+) -> Vec<CheckResult> {
+    let mut out = vec![tiling(mold), overlap(mold)];
+    out.extend(cores_formed(mold, parts));
+    for p in &mold.pieces {
+        out.push(demold(mold, p));
+        if let Some(side) = &p.machining_side {
+            let up = Vector3::from(side.up);
+            out.push(reach(p, &up, cutter_mm, opts));
+            out.push(wall(p, &up, cutter_mm));
+        }
+    }
+    out
+}
+
+fn mm3(m3: f64) -> f64 {
+    m3 * 1e9
+}
+
+/// Block volume = pieces + cavity.
+fn tiling(mold: &Mold) -> CheckResult {
+    let pieces: f64 = mold.pieces.iter().map(|p| mm3(p.volume_m3)).sum();
+    let cavity = mm3(mold.casting_volume_m3);
+    let block = mm3(mold.block_volume_m3);
+    let miss = (block - pieces - cavity).abs();
+    CheckResult::new(
+        format!("mold_tiling_{}", mold.name),
+        miss,
+        TILING_TOLERANCE_MM3,
+        "mm3",
+        Bound::AtMost,
+        format!(
+            "block {block:.3} mm3 = pieces {pieces:.3} + cavity (part, sprue, vents) {cavity:.3}, off by {miss:.2e}"
+        ),
+    )
+}
+
+/// Pieces and cavity share no volume: their sum equals their union.
+fn overlap(mold: &Mold) -> CheckResult {
+    let mut solids: Vec<Mesh> = mold.pieces.iter().map(|p| p.mesh.clone()).collect();
+    solids.push(mold.cavity.clone());
+    let sum: f64 = solids.iter().map(|m| m.signed_volume()).sum();
+    let name = format!("mold_overlap_{}", mold.name);
+    match union_all(&solids) {
+        Ok(u) => {
+            let shared = (sum - u.signed_volume()).max(0.0);
+            CheckResult::new(
+                name,
+                shared,
+                TILING_TOLERANCE_MM3,
+                "mm3",
+                Bound::AtMost,
+                format!(
+                    "pieces and cavity sum {sum:.3} mm3, their union {:.3} mm3",
+                    u.signed_volume()
+                ),
+            )
+        }
+        Err(e) => CheckResult::new(
+            name,
+            sum,
+            TILING_TOLERANCE_MM3,
+            "mm3",
+            Bound::AtMost,
+            format!("the union of the pieces and the cavity failed: {e}"),
+        ),
+    }
+}
+
+/// Undercut area of the part that no piece forms, and core pieces that
+/// form no declared core feature. An undercut face is formed when it lies
+/// in the region of a feature a core piece forms, or of a drilled feature
+/// the mold lists as a post-operation (the moldability check's rule).
+fn cores_formed(mold: &Mold, parts: &ModuleParts) -> Vec<CheckResult> {
+    let part = parts.part(mold.part);
+    let plan = parts.casting.iter().find(|c| c.part == mold.part);
+    let formed: Vec<&str> = plan
+        .map(|p| p.cores.iter().map(|c| c.feature.as_str()).collect())
+        .unwrap_or_default();
+    let regions: Vec<_> = part
+        .features
+        .iter()
+        .filter(|f| match f.kind {
+            FeatureKind::SplitCore | FeatureKind::SideCore => formed.contains(&f.name.as_str()),
+            FeatureKind::Drilled => mold.post_operations.iter().any(|o| o.feature == f.name),
+            FeatureKind::Molded => false,
+        })
+        .map(|f| f.region)
+        .collect();
+    let soup = TriangleSoup::new(&part.mesh);
+    let (mut loose, mut worst) = (0.0, None::<(f64, Point3<f64>)>);
+    for t in undercut_faces(&part.mesh, &part.parting.pull) {
+        let c = soup.centroid[t];
+        if !regions.iter().any(|r| inside(r, &c)) {
+            loose += soup.area[t];
+            if worst.is_none_or(|(a, _)| soup.area[t] > a) {
+                worst = Some((soup.area[t], c));
+            }
+        }
+    }
+    let declared = |f: &&str| {
+        part.features.iter().any(|p| {
+            p.name == *f && matches!(p.kind, FeatureKind::SplitCore | FeatureKind::SideCore)
+        })
+    };
+    let extra: Vec<&str> = formed.iter().filter(|f| !declared(f)).copied().collect();
+    let pieces = mold
+        .pieces
+        .iter()
+        .filter(|p| p.kind == PieceKind::Core)
+        .count();
+    let at = worst
+        .map(|(_, c)| {
+            format!(
+                "; largest unformed face at ({:.1}, {:.1}, {:.1}) mm",
+                c.x, c.y, c.z
+            )
+        })
+        .unwrap_or_default();
+    vec![
+        CheckResult::new(
+            format!("mold_undercuts_formed_{}", mold.name),
+            loose,
+            0.0,
+            "mm2",
+            Bound::AtMost,
+            format!(
+                "{loose:.2} mm2 of undercut formed by no piece; {pieces} cores form [{}], {} drilled holes are post-operations{at}",
+                formed.join(", "),
+                mold.post_operations.len()
+            ),
+        ),
+        CheckResult::new(
+            format!("mold_cores_declared_{}", mold.name),
+            extra.len() as f64,
+            0.0,
+            "count",
+            Bound::AtMost,
+            format!("cores forming a feature the moldability check does not declare: [{}]", extra.join(", ")),
+        ),
+    ]
+}
+
+/// Area of the piece (and of the part) that meets the other when the piece
+/// moves along its pull far enough to clear the part, mm².
+fn demold(mold: &Mold, piece: &MoldPiece) -> CheckResult {
+    let d = Vector3::from(piece.pull_direction);
+    let extent = |m: &Mesh| {
+        let (lo, hi) = m
+            .vertices
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| {
+                let t = p.coords.dot(&d);
+                (a.min(t), b.max(t))
+            });
+        hi - lo
+    };
+    let travel = extent(&piece.mesh) + extent(&mold.cavity);
+    let (a, b) = (
+        TriangleSoup::new(&piece.mesh),
+        TriangleSoup::new(&mold.cavity),
+    );
+    let (piece_area, at_piece) = swept_contact(&a, &b, &d, travel);
+    let (part_area, at_part) = swept_contact(&b, &a, &(-d), travel);
+    let area = piece_area + part_area;
+    let at = at_piece
+        .or(at_part)
+        .map(|c| {
+            format!(
+                "; largest contact face at ({:.1}, {:.1}, {:.1}) mm",
+                c.x, c.y, c.z
+            )
+        })
+        .unwrap_or_default();
+    CheckResult::new(
+        format!("mold_demold_{}", piece.file_stem),
+        area,
+        0.0,
+        "mm2",
+        Bound::AtMost,
+        format!(
+            "moved {travel:.1} mm along ({:.0}, {:.0}, {:.0}): {piece_area:.2} mm2 of the piece and {part_area:.2} mm2 of the cast part meet the other{at}",
+            d.x, d.y, d.z
+        ),
+    )
+}
+
+/// Area of `moving` whose surface, moved along `d` up to `travel`, enters
+/// `fixed`.
+fn swept_contact(
+    moving: &TriangleSoup,
+    fixed: &TriangleSoup,
+    d: &Vector3<f64>,
+    travel: f64,
+) -> (f64, Option<Point3<f64>>) {
+    let mut area = 0.0;
+    let mut worst: Option<(f64, Point3<f64>)> = None;
+    for t in 0..moving.len() {
+        if moving.area[t] <= 0.0 {
+            continue;
+        }
+        let n = moving.normal[t];
+        for p in moving.samples(t) {
+            let origin = p - n * RAY_INSET_MM;
+            if let Some((s, _)) = fixed.first_hit(&origin, d, 0.0, |_| true) {
+                if s <= travel {
+                    area += 0.25 * moving.area[t];
+                    if worst.is_none_or(|(a, _)| moving.area[t] > a) {
+                        worst = Some((moving.area[t], moving.centroid[t]));
+                    }
+                }
+            }
+        }
+    }
+    (area, worst.map(|(_, c)| c))
+}
+
+/// The piece turned so `up` points at the spindle.
+fn in_machining_frame(mesh: &Mesh, up: &Vector3<f64>) -> Mesh {
+    let rot = Rotation3::rotation_between(up, &Vector3::z())
+        .unwrap_or_else(|| Rotation3::from_axis_angle(&Vector3::x_axis(), std::f64::consts::PI));
+    Mesh::new(
+        mesh.vertices
+            .iter()
+            .map(|v| rot * v)
+            .collect::<Vec<Point3<f64>>>(),
+        mesh.triangles.clone(),
+    )
+}
+
+/// Area of the piece's cut surface the mold cutter cannot reach from its
+/// machining side.
+fn reach(piece: &MoldPiece, up: &Vector3<f64>, cutter_mm: f64, opts: &MoldOptions) -> CheckResult {
+    let m = in_machining_frame(&piece.mesh, up);
+    let base = m.aabb().map(|b| b.min.z).unwrap_or(0.0);
+    // The Top half's field is the negated upper surface; turned back it is
+    // the piece's upper surface, what the cutter sees.
+    let mut hf = mold_height_field(&m, -base, MoldHalf::Top, opts.machining_grid_mm, 0.0);
+    for h in &mut hf.height {
+        *h = -*h;
+    }
+    let (area, at) = unreached_area_mm2(&hf, cutter_mm, opts.cutter_flute_length_mm);
+    let detail = match at {
+        Some(p) => format!(
+            "{area:.1} mm2 the {cutter_mm} mm flat and ball miss from {} (deepest at {:.1}, {:.1} in the machining frame)",
+            piece.machining_side.as_ref().map(|s| s.face.as_str()).unwrap_or("?"),
+            p[0],
+            p[1]
+        ),
+        None => format!(
+            "every cell reached from {}",
+            piece.machining_side.as_ref().map(|s| s.face.as_str()).unwrap_or("?")
+        ),
+    };
+    CheckResult::new(
+        format!("mold_reach_{}", piece.file_stem),
+        area,
+        0.0,
+        "mm2",
+        Bound::AtMost,
+        detail,
+    )
+}
+
+/// Thinnest wall of the piece across its machining direction.
+fn wall(piece: &MoldPiece, up: &Vector3<f64>, cutter_mm: f64) -> CheckResult {
+    let w = wall_thickness(
+        &piece.file_stem,
+        &piece.mesh,
+        up,
+        &[],
+        |_, _| false,
+        cutter_mm,
+    );
+    // No wall across the machining direction at all: the piece's own
+    // smallest extent is its thinnest wall.
+    let smallest = (0..3)
+        .map(|i| piece.bbox_max_mm[i] - piece.bbox_min_mm[i])
+        .fold(f64::INFINITY, f64::min);
+    let min = if w.min_mm.is_finite() {
+        w.min_mm
+    } else {
+        smallest
+    };
+    let value = min;
+    CheckResult::new(
+        format!("mold_wall_{}", piece.file_stem),
+        value,
+        cutter_mm,
+        "mm",
+        Bound::AtLeast,
+        format!(
+            "thinnest wall {:.3} mm at ({:.1}, {:.1}, {:.1}); {:.1} mm2 thinner than the cutter",
+            min, w.at_mm[0], w.at_mm[1], w.at_mm[2], w.thin_area_mm2
+        ),
+    )
+}

@@ -1,0 +1,173 @@
+//! The solids a mold is cut from: the block and its two regions either side
+//! of the parting surface, the cores with their seats, the registration
+//! keys and the openings. Every solid that meets a part face is built from
+//! the same primitive the part was cut with, so the faces meet exactly.
+
+use crate::geometry::{cuboid, cylinder_between, union, Aabb, Axis, GeometryError, Mesh};
+use crate::parts::{CoreShape, CoreSpec};
+use nalgebra::{Point3, Vector3};
+
+/// How far a solid that must run out of the block runs past its face, mm
+/// (so no boolean meets a face flush with the block).
+pub const OVERSHOOT_MM: f64 = 1.0;
+/// Length of a core's locating flange inside the block face, mm.
+pub const FLANGE_LENGTH_MM: f64 = 5.0;
+/// Radial step of a core's flange over its body, mm: the shoulder that
+/// stops the core at its depth in the halves' seat.
+pub const FLANGE_STEP_MM: f64 = 1.5;
+
+/// A box from an [`Aabb`].
+pub fn block(b: &Aabb) -> Result<Mesh, GeometryError> {
+    cuboid(b.min, b.max)
+}
+
+/// `b` grown by `d` on every side.
+pub fn grown(b: &Aabb, d: f64) -> Aabb {
+    Aabb {
+        min: b.min.map(|v| v - d),
+        max: b.max.map(|v| v + d),
+    }
+}
+
+/// The part of box `b` on one side of the plane `z = plane`: above it when
+/// `upper`, else below.
+pub fn z_slab(b: &Aabb, plane: f64, upper: bool) -> Aabb {
+    let mut s = *b;
+    if upper {
+        s.min.z = plane;
+    } else {
+        s.max.z = plane;
+    }
+    s
+}
+
+/// The block face coordinate along `axis` a core leaves through.
+fn face(block: &Aabb, axis: Axis, outward: f64) -> f64 {
+    if outward > 0.0 {
+        block.max[axis.index()]
+    } else {
+        block.min[axis.index()]
+    }
+}
+
+/// `lo..hi` sorted.
+fn span(a: f64, b: f64) -> (f64, f64) {
+    (a.min(b), a.max(b))
+}
+
+/// A core's solid: its body from the inner end out to the flange, and the
+/// flange (one [`FLANGE_STEP_MM`] larger) from [`FLANGE_LENGTH_MM`] inside
+/// the block face to [`OVERSHOOT_MM`] past it. The halves get its shape as
+/// a seat, and the shoulder sets its depth.
+pub fn core_solid(core: &CoreSpec, block_box: &Aabb) -> Result<Mesh, GeometryError> {
+    let o = core.outward;
+    let f = face(block_box, core.axis, o);
+    let flange_start = f - o * FLANGE_LENGTH_MM;
+    let a = core.axis.index();
+    match &core.shape {
+        CoreShape::Pin {
+            centre,
+            radius_mm,
+            inner_mm,
+        } => {
+            // The body runs half a millimetre into the flange so the two
+            // overlap instead of meeting at the shoulder face.
+            let (b0, b1) = span(*inner_mm, flange_start + 0.5 * o);
+            let (f0, f1) = span(flange_start, f + o * OVERSHOOT_MM);
+            let body = cylinder_between(core.axis, *centre, *radius_mm, b0, b1)?;
+            let flange = cylinder_between(core.axis, *centre, radius_mm + FLANGE_STEP_MM, f0, f1)?;
+            union(&body, &flange)
+        }
+        CoreShape::Slide { region } => {
+            let mut body = *region;
+            let (b0, b1) = span(
+                if o > 0.0 {
+                    region.min[a]
+                } else {
+                    region.max[a]
+                },
+                flange_start + 0.5 * o,
+            );
+            body.min[a] = b0;
+            body.max[a] = b1;
+            // The flange grows across the axis on every side but -z, so the
+            // core stays a height field from +z (milled from one side).
+            let mut fl = *region;
+            for i in 0..3 {
+                if i != a {
+                    fl.min[i] -= if i == 2 { 0.0 } else { FLANGE_STEP_MM };
+                    fl.max[i] += FLANGE_STEP_MM;
+                }
+            }
+            let (f0, f1) = span(flange_start, f + o * OVERSHOOT_MM);
+            fl.min[a] = f0;
+            fl.max[a] = f1;
+            union(&block(&body)?, &block(&fl)?)
+        }
+    }
+}
+
+/// A core's unit pull direction.
+pub fn core_pull(core: &CoreSpec) -> Vector3<f64> {
+    core.axis.unit() * core.outward.signum()
+}
+
+/// The registration keys of a mold: a round boss at each corner of the
+/// parting plane, centred in the margin, standing `height` above the plane
+/// (and reaching 1 mm below it, into the half that carries it).
+pub fn keys(
+    block_box: &Aabb,
+    margin: f64,
+    plane: f64,
+    radius: f64,
+    height: f64,
+) -> Result<Vec<Mesh>, GeometryError> {
+    let inset = 0.5 * margin;
+    let xs = [block_box.min.x + inset, block_box.max.x - inset];
+    let ys = [block_box.min.y + inset, block_box.max.y - inset];
+    let mut out = Vec::with_capacity(4);
+    for x in xs {
+        for y in ys {
+            out.push(cylinder_between(
+                Axis::Z,
+                Point3::new(x, y, 0.0),
+                radius,
+                plane - 1.0,
+                plane + height,
+            )?);
+        }
+    }
+    Ok(out)
+}
+
+/// A vertical opening (sprue or vent) of `radius` at `(x, y)` from
+/// `start_z` to [`OVERSHOOT_MM`] above the block top.
+pub fn opening(
+    x: f64,
+    y: f64,
+    start_z: f64,
+    radius: f64,
+    block_box: &Aabb,
+) -> Result<Mesh, GeometryError> {
+    cylinder_between(
+        Axis::Z,
+        Point3::new(x, y, 0.0),
+        radius,
+        start_z,
+        block_box.max.z + OVERSHOOT_MM,
+    )
+}
+
+/// `mesh` scaled by `k` about the origin (the U-joint centre).
+pub fn scaled(mesh: &Mesh, k: f64) -> Mesh {
+    if k == 1.0 {
+        return mesh.clone();
+    }
+    Mesh::new(
+        mesh.vertices
+            .iter()
+            .map(|p| Point3::from(p.coords * k))
+            .collect(),
+        mesh.triangles.clone(),
+    )
+}
