@@ -64,6 +64,24 @@ pub fn intersection(a: &Mesh, b: &Mesh) -> Result<Mesh, GeometryError> {
     apply(a, b, OpType::Intersect, "intersection")
 }
 
+/// Volume two solids share, mm³: zero when they only touch or are apart.
+pub fn shared_volume(a: &Mesh, b: &Mesh) -> Result<f64, GeometryError> {
+    let (ma, mb) = (
+        to_manifold(a, "intersection")?,
+        to_manifold(b, "intersection")?,
+    );
+    match compute_boolean(&ma, &mb, OpType::Intersect) {
+        Ok(out) => Ok(from_manifold(&out).signed_volume()),
+        // boolmesh reports an empty result (solids that only touch) as an
+        // error on a mesh with no vertices: nothing is shared.
+        Err(reason) if reason.contains("empty pos") => Ok(0.0),
+        Err(reason) => Err(GeometryError::Boolean {
+            op: "intersection",
+            reason,
+        }),
+    }
+}
+
 /// Union of several solids, folded pairwise (balanced, which keeps operand
 /// sizes even and the kernel fast).
 pub fn union_all(solids: &[Mesh]) -> Result<Mesh, GeometryError> {

@@ -20,7 +20,7 @@ mod mesh;
 mod primitives;
 mod validate;
 
-pub use boolean::{difference, difference_all, intersection, union, union_all};
+pub use boolean::{difference, difference_all, intersection, shared_volume, union, union_all};
 pub use error::GeometryError;
 pub use mesh::{Aabb, Mesh};
 pub use primitives::{

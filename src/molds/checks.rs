@@ -13,7 +13,7 @@ use crate::checks::raycast::TriangleSoup;
 use crate::checks::walls::inside;
 use crate::checks::walls::wall_thickness;
 use crate::checks::{Bound, CheckResult};
-use crate::geometry::{union_all, Mesh};
+use crate::geometry::{shared_volume, Mesh};
 use crate::parts::{FeatureKind, ModuleParts};
 use nalgebra::{Point3, Rotation3, Vector3};
 
@@ -66,36 +66,52 @@ fn tiling(mold: &Mold) -> CheckResult {
     )
 }
 
-/// Pieces and cavity share no volume: their sum equals their union.
+/// Pieces and cavity share no volume: the sum over every pair of what the
+/// two have in common. With the tiling identity this also rules out gaps.
 fn overlap(mold: &Mold) -> CheckResult {
-    let mut solids: Vec<Mesh> = mold.pieces.iter().map(|p| p.mesh.clone()).collect();
-    solids.push(mold.cavity.clone());
-    let sum: f64 = solids.iter().map(|m| m.signed_volume()).sum();
+    let mut solids: Vec<(&str, &Mesh)> = mold
+        .pieces
+        .iter()
+        .map(|p| (p.name.as_str(), &p.mesh))
+        .collect();
+    solids.push(("cavity", &mold.cavity));
     let name = format!("mold_overlap_{}", mold.name);
-    match union_all(&solids) {
-        Ok(u) => {
-            let shared = (sum - u.signed_volume()).max(0.0);
-            CheckResult::new(
-                name,
-                shared,
-                TILING_TOLERANCE_MM3,
-                "mm3",
-                Bound::AtMost,
-                format!(
-                    "pieces and cavity sum {sum:.3} mm3, their union {:.3} mm3",
-                    u.signed_volume()
-                ),
-            )
+    let (mut shared, mut worst) = (0.0, None::<(f64, String)>);
+    for i in 0..solids.len() {
+        for j in i + 1..solids.len() {
+            let pair = format!("{} and {}", solids[i].0, solids[j].0);
+            let v = match shared_volume(solids[i].1, solids[j].1) {
+                Ok(v) => v.max(0.0),
+                Err(e) => {
+                    let detail = format!("the intersection of {pair} failed: {e}");
+                    return CheckResult::new(
+                        name,
+                        f64::MAX,
+                        TILING_TOLERANCE_MM3,
+                        "mm3",
+                        Bound::AtMost,
+                        detail,
+                    );
+                }
+            };
+            shared += v;
+            if worst.as_ref().is_none_or(|(w, _)| v > *w) {
+                worst = Some((v, pair));
+            }
         }
-        Err(e) => CheckResult::new(
-            name,
-            sum,
-            TILING_TOLERANCE_MM3,
-            "mm3",
-            Bound::AtMost,
-            format!("the union of the pieces and the cavity failed: {e}"),
-        ),
     }
+    let (w, pair) = worst.unwrap_or((0.0, "none".into()));
+    CheckResult::new(
+        name,
+        shared,
+        TILING_TOLERANCE_MM3,
+        "mm3",
+        Bound::AtMost,
+        format!(
+            "{shared:.2e} mm3 shared by the {} pieces and the cavity; most by {pair} ({w:.2e})",
+            mold.pieces.len()
+        ),
+    )
 }
 
 /// Undercut area of the part that no piece forms, and core pieces that

@@ -57,15 +57,13 @@ pub fn stage1_mold(input: &Stage1Input) -> Result<Mold, MoldError> {
     // the final scaling they come out as stated.
     let (margin, cutter) = (input.margin_mm / k, input.cutter_mm / k);
     let plane = input.part.parting.plane_mm;
-    let formed = difference_all(&input.plan.solid, &input.plan.molded_cuts).map_err(geo)?;
-    let part_box = formed.aabb().ok_or_else(|| geo(empty("the formed part")))?;
+    // The solid with the halves' cuts: the cores' features still filled.
+    let uncored = difference_all(&input.plan.solid, &input.plan.molded_cuts).map_err(geo)?;
+    let part_box = uncored
+        .aabb()
+        .ok_or_else(|| geo(empty("the formed part")))?;
     let bb = grown(&part_box, margin);
     let block_mesh = block(&bb).map_err(geo)?;
-
-    let (sprue, vents, openings) = openings(&formed, &bb, cutter).map_err(geo)?;
-    let mut cavity_solids = vec![formed.clone()];
-    cavity_solids.extend(openings);
-    let cavity = union_all(&cavity_solids).map_err(geo)?;
 
     let mut pieces: Vec<(String, PieceKind, Mesh, [f64; 3])> = Vec::new();
     // Halves first (milled), then the cores: pins are turned.
@@ -77,11 +75,9 @@ pub fn stage1_mold(input: &Stage1Input) -> Result<Mold, MoldError> {
             .iter()
             .map(|c| matches!(c.shape, crate::parts::CoreShape::Pin { .. })),
     );
-    let mut cutters = vec![cavity.clone()];
+    let mut core_solids = Vec::new();
     for core in &input.plan.cores {
         let solid = core_solid(core, &bb).map_err(geo)?;
-        // The core's faces meet the part's exactly; a core that entered the
-        // part would show in the overlap check.
         let piece = intersection(&solid, &block_mesh).map_err(geo)?;
         let pull = core_pull(core);
         pieces.push((
@@ -94,9 +90,22 @@ pub fn stage1_mold(input: &Stage1Input) -> Result<Mold, MoldError> {
             piece,
             [pull.x, pull.y, pull.z],
         ));
-        cutters.push(solid);
+        core_solids.push(solid);
     }
-    let taken = union_all(&cutters).map_err(geo)?;
+    // The part as cast: the cores take their features out of the solid.
+    let formed = if core_solids.is_empty() {
+        uncored.clone()
+    } else {
+        difference(&uncored, &union_all(&core_solids).map_err(geo)?).map_err(geo)?
+    };
+    let (sprue, vents, openings) = openings(&formed, &bb, cutter).map_err(geo)?;
+    let mut cavity_solids = vec![formed.clone()];
+    cavity_solids.extend(openings.iter().cloned());
+    let cavity = union_all(&cavity_solids).map_err(geo)?;
+    let mut taken_solids = vec![uncored];
+    taken_solids.extend(openings);
+    taken_solids.extend(core_solids);
+    let taken = union_all(&taken_solids).map_err(geo)?;
     let regions = PartingRegions {
         to_top: &input.plan.open_cuts,
         to_bottom: &input.plan.under_hangs,

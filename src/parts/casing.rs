@@ -243,17 +243,13 @@ pub(super) fn casing_1(
     let e = l.lug_inner + l.lug_t + OVERSHOOT_MM;
     let mut cuts = servo_cuts(&l.servo_pitch, l)?;
     cuts.push(block(&pocket(&l.battery, l))?);
-    cuts.push(cylinder_between(
-        Axis::Y,
-        Point3::origin(),
-        l.bore_r,
-        -e,
-        e,
-    )?);
+    let bore = cylinder_between(Axis::Y, Point3::origin(), l.bore_r, -e, e)?;
     let holes = named_holes(&l.servo_pitch.holes, &[], l.yaw_stud);
     let (light, light_features) = lightening(&l.lightening_1)?;
     cuts.extend(light);
+    // The bore is formed by the core pins, not cut from the mold's cavity.
     let molded_cuts = cuts.clone();
+    cuts.push(bore);
     for (_, h) in &holes {
         cuts.push(hole(h)?);
     }
@@ -343,11 +339,12 @@ pub(super) fn casing_2(
         -e,
         e,
     )?);
-    cuts.push(socket);
     let holes = named_holes(&l.servo_yaw.holes, &l.board_holes, l.pitch_stud);
     let (light, light_features) = lightening(&l.lightening_2)?;
     cuts.extend(light);
+    // The socket is formed by its core pin, not cut from the mold's cavity.
     let molded_cuts = cuts.clone();
+    cuts.push(socket);
     for (_, h) in &holes {
         cuts.push(hole(h)?);
     }

@@ -95,8 +95,10 @@ pub struct CastingPlan {
     pub part: PartKind,
     /// The part's solid before any cut, mm.
     pub solid: Mesh,
-    /// Every cut the mold forms (all but the drilled holes), mm. The part
-    /// as molded is `solid` minus these.
+    /// Every cut the mold halves form, mm: all but the drilled holes and
+    /// the features a core forms (the part as molded is `solid` minus
+    /// these, minus the cores). A core fills its feature from inside the
+    /// uncut solid, so it meets no part face flush.
     pub molded_cuts: Vec<Mesh>,
     /// Board the top half takes below the parting plane: the cuts open to
     /// +z (pockets, recesses, notches, side windows) and the space over a
