@@ -13,7 +13,7 @@
 
 mod common;
 use common::*;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::Command;
 
 /// Where a row's message comes from.
@@ -340,23 +340,6 @@ const TABLE: &[Row] = &[
     row(&["build", "--strict", "--max-section", "1"], 3, &["design checks failed", "frontal_section"]),
 ];
 
-/// Every file and folder below `dir`.
-fn entries_below(dir: &Path) -> Vec<PathBuf> {
-    let mut out = Vec::new();
-    let mut stack = vec![dir.to_path_buf()];
-    while let Some(d) = stack.pop() {
-        for e in std::fs::read_dir(&d).unwrap().flatten() {
-            let p = e.path();
-            if p.is_dir() {
-                stack.push(p.clone());
-            }
-            out.push(p);
-        }
-    }
-    out.sort();
-    out
-}
-
 fn run_row(i: usize, r: &Row) {
     let dir = scratch(&format!("cli_errors_{i}"));
     for (name, text) in r.files {
@@ -405,7 +388,7 @@ fn run_row(i: usize, r: &Row) {
                 .iter()
                 .any(|(n, _)| dir.join(n).ancestors().any(|a| a == p))
         };
-        let written: Vec<_> = entries_below(&dir)
+        let written: Vec<_> = paths_below(&dir, true)
             .into_iter()
             .filter(|p| !given(p))
             .collect();

@@ -23,12 +23,21 @@ pub fn scratch(name: &str) -> PathBuf {
 
 /// Every file below `dir`, sorted.
 pub fn files_below(dir: &Path) -> Vec<PathBuf> {
+    paths_below(dir, false)
+}
+
+/// Every file below `dir`, and with `folders` every folder too, sorted
+/// (a failed run must leave neither behind).
+pub fn paths_below(dir: &Path, folders: bool) -> Vec<PathBuf> {
     let mut out = Vec::new();
     let mut stack = vec![dir.to_path_buf()];
     while let Some(d) = stack.pop() {
         for e in std::fs::read_dir(&d).into_iter().flatten().flatten() {
             let p = e.path();
             if p.is_dir() {
+                if folders {
+                    out.push(p.clone());
+                }
                 stack.push(p)
             } else {
                 out.push(p)
