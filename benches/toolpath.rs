@@ -1,17 +1,16 @@
-//! The toolpath stage: planning, writing and verifying the programs of the
-//! stand-in reference pieces (`toolpath::reference`) at the default grid,
+//! The toolpath stage: planning, writing and verifying the programs of
+//! every setup of the reference's milled mold pieces at the default grid,
 //! and drop-cutter throughput beside opencamlib's BatchDropCutter on the
-//! same mesh, cutter and grid (the pocket piece, a 6.35 mm ball, 121 × 81
-//! points at 0.5 mm), opencamlib measured in the same run by
-//! `benches/opencamlib_drop_cutter.py` (skipped with a note when python3
-//! or opencamlib is missing). A boolean is the same-run baseline for
-//! noisy machines.
+//! same mesh, cutter and grid (the reference's `stage1_casing_1_bottom`
+//! piece in its machining frame, a 6.35 mm ball, its stock at 0.5 mm),
+//! opencamlib measured in the same run by `benches/opencamlib_drop_cutter.py`
+//! (skipped with a note when python3 or opencamlib is missing). A boolean
+//! is the same-run baseline for noisy machines.
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use modgen::catalog::load_builtin;
 use modgen::geometry::{cuboid, cylinder_between, difference, Axis, Mesh};
 use modgen::toolpath::drop_cutter::DropCutter;
-use modgen::toolpath::reference::{half_mold, pocket_block};
 use modgen::toolpath::{plan_pieces, CutterShape, PieceToMachine, ToolpathOptions};
 use nalgebra::Point3;
 use rayon::prelude::*;
@@ -19,25 +18,42 @@ use std::fmt::Write;
 use std::hint::black_box;
 use std::time::Duration;
 
-/// opencamlib's grid: 121 × 81 points 0.5 mm apart from the origin.
-const GRID: (usize, usize, f64) = (121, 81, 0.5);
+/// Grid step of the throughput comparison, mm.
+const STEP_MM: f64 = 0.5;
 const BALL_DIAMETER_MM: f64 = 6.35;
 
+/// Every setup of every milled mold piece of the reference design.
 fn reference_pieces() -> Vec<PieceToMachine> {
     let cat = load_builtin().unwrap();
     let d = modgen::design::resolve(&Default::default(), &cat).unwrap();
     let parts = modgen::parts::build_module(&d).unwrap();
-    let c = &parts.casing_1;
-    vec![
-        pocket_block().unwrap(),
-        half_mold("casing_1_top", &c.mesh, c.parting.plane_mm, true).unwrap(),
-    ]
+    let opts = modgen::molds::MoldOptions {
+        run_checks: false,
+        ..Default::default()
+    };
+    let set = modgen::molds::build_molds(&d, &parts, &opts).unwrap();
+    modgen::toolpath::pieces_from_molds(&set, &d.tooling_material.name)
 }
 
-fn grid_points() -> Vec<(f64, f64)> {
-    let (nx, ny, step) = GRID;
+/// The throughput piece in its work frame (stock corner at the origin,
+/// top at z = 0) and its grid's size.
+fn throughput_piece() -> (Mesh, usize, usize) {
+    let p = reference_pieces()
+        .into_iter()
+        .find(|p| p.name == "stage1_casing_1_bottom")
+        .expect("the reference has a casing 1 bottom piece");
+    let (lo, hi) = (p.stock_min, p.stock_max);
+    let mesh = p
+        .mesh
+        .translated(nalgebra::Vector3::new(-lo[0], -lo[1], -hi[2]));
+    let nx = ((hi[0] - lo[0]) / STEP_MM) as usize + 1;
+    let ny = ((hi[1] - lo[1]) / STEP_MM) as usize + 1;
+    (mesh, nx, ny)
+}
+
+fn grid_points(nx: usize, ny: usize) -> Vec<(f64, f64)> {
     (0..ny)
-        .flat_map(|j| (0..nx).map(move |i| (i as f64 * step, j as f64 * step)))
+        .flat_map(|j| (0..nx).map(move |i| (i as f64 * STEP_MM, j as f64 * STEP_MM)))
         .collect()
 }
 
@@ -52,49 +68,52 @@ fn planning(c: &mut Criterion) {
     g.bench_function("baseline: box minus cylinder", |b| {
         b.iter(|| difference(black_box(&plate), black_box(&hole)).unwrap())
     });
-    for p in &pieces {
-        g.bench_function(format!("plan + verify {}", p.name), |b| {
-            b.iter(|| plan_pieces(black_box(std::slice::from_ref(p)), &cat, &opts).unwrap())
-        });
-    }
-    g.bench_function("plan + verify all reference pieces", |b| {
-        b.iter(|| plan_pieces(black_box(&pieces), &cat, &opts).unwrap())
-    });
+    g.bench_function(
+        format!("plan + verify all {} reference setups", pieces.len()),
+        |b| b.iter(|| plan_pieces(black_box(&pieces), &cat, &opts).unwrap()),
+    );
     g.finish();
 }
 
 fn drop_cutter(c: &mut Criterion) {
-    let mesh = pocket_block().unwrap().mesh;
+    let (mesh, nx, ny) = throughput_piece();
     let dc = DropCutter::new(&mesh, CutterShape::Ball, 0.5 * BALL_DIAMETER_MM);
-    let pts = grid_points();
+    let pts = grid_points(nx, ny);
+    let n = pts.len();
     let mut g = c.benchmark_group("drop-cutter");
-    g.throughput(Throughput::Elements(pts.len() as u64));
-    g.bench_function("ball 6.35 mm, pocket piece, 9801 points, one thread", |b| {
-        b.iter(|| {
-            pts.iter()
-                .map(|&(x, y)| dc.tip_z(x, y).unwrap_or(f64::NAN))
-                .sum::<f64>()
-        })
-    });
-    g.bench_function("ball 6.35 mm, pocket piece, 9801 points, all cores", |b| {
-        b.iter(|| {
-            pts.par_iter()
-                .map(|&(x, y)| dc.tip_z(x, y).unwrap_or(f64::NAN))
-                .collect::<Vec<f64>>()
-        })
-    });
+    g.throughput(Throughput::Elements(n as u64));
+    g.bench_function(
+        format!("ball 6.35 mm, casing 1 bottom, {n} points, one thread"),
+        |b| {
+            b.iter(|| {
+                pts.iter()
+                    .map(|&(x, y)| dc.tip_z(x, y).unwrap_or(f64::NAN))
+                    .sum::<f64>()
+            })
+        },
+    );
+    g.bench_function(
+        format!("ball 6.35 mm, casing 1 bottom, {n} points, all cores"),
+        |b| {
+            b.iter(|| {
+                pts.par_iter()
+                    .map(|&(x, y)| dc.tip_z(x, y).unwrap_or(f64::NAN))
+                    .collect::<Vec<f64>>()
+            })
+        },
+    );
     g.finish();
     c.bench_function("drop-cutter: prepare the mesh (bucket index)", |b| {
         b.iter(|| DropCutter::new(black_box(&mesh), CutterShape::Ball, 3.175))
     });
-    opencamlib_peer(&mesh);
+    opencamlib_peer(&mesh, nx, ny);
 }
 
 /// Runs opencamlib on the same mesh, cutter and grid and prints its rate.
-fn opencamlib_peer(mesh: &Mesh) {
+fn opencamlib_peer(mesh: &Mesh, nx: usize, ny: usize) {
     let dir = std::env::temp_dir().join(format!("modgen-bench-ocl-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    let stl = dir.join("pocket.stl");
+    let stl = dir.join("piece.stl");
     let mut s = String::from("solid piece\n");
     for [a, b, c] in mesh.triangles_points() {
         let _ = writeln!(s, "facet normal 0 0 0\nouter loop");
@@ -105,7 +124,7 @@ fn opencamlib_peer(mesh: &Mesh) {
     }
     s.push_str("endsolid piece\n");
     std::fs::write(&stl, s).unwrap();
-    let (nx, ny, step) = GRID;
+    let step = STEP_MM;
     let out = std::process::Command::new("python3")
         .arg(concat!(
             env!("CARGO_MANIFEST_DIR"),

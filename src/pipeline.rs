@@ -323,14 +323,11 @@ impl BuildOutput {
         let mut molds = self.molds.as_ref().and_then(crate::cost::molds_from_set);
         // The toolpaths' machining time per piece, where they were planned
         // (else the removal-rate estimate stays).
-        if let (Some(figures), Some(set), Some(tp)) = (&mut molds, &self.molds, &self.toolpaths) {
+        if let (Some(figures), Some(tp)) = (&mut molds, &self.toolpaths) {
             let times: Vec<(String, f64)> = tp
                 .pieces
                 .iter()
-                .filter_map(|t| {
-                    let (_, piece) = set.pieces().find(|(_, p)| p.file_stem == t.piece)?;
-                    Some((piece.name.clone(), t.machining_time_s))
-                })
+                .map(|t| (t.mold_piece.clone(), t.machining_time_s))
                 .collect();
             crate::cost::apply_machining_times(figures, &times);
         }

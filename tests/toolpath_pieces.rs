@@ -1,28 +1,49 @@
-//! Toolpaths of the stand-in mold pieces: each program simulated on a
+//! Toolpaths of the reference's mold pieces (every setup of every milled
+//! piece) and of the closed-form pocket block: each program simulated on a
 //! height-field stock cuts no deeper than the target and leaves no more
 //! than the scallop where the cutters reach; a shifted program gouges.
 
 mod common;
-use common::rs274;
+use common::{reference_mold_setups, rs274};
 use modgen::catalog::load_builtin;
 use modgen::toolpath::height_grid::HeightGrid;
-use modgen::toolpath::reference::{half_mold, pocket_block};
+use modgen::toolpath::reference::pocket_block;
 use modgen::toolpath::verify::{compare, simulate_program};
 use modgen::toolpath::{plan_pieces, PieceToMachine, ToolpathOptions};
 
 fn reference_pieces() -> Vec<PieceToMachine> {
-    let cat = load_builtin().unwrap();
-    let d = modgen::design::resolve(&Default::default(), &cat).unwrap();
-    let parts = modgen::parts::build_module(&d).unwrap();
-    let c = &parts.casing_1;
-    assert!(
-        (c.parting.pull.z - 1.0).abs() < 1e-9,
-        "the casings pull along z"
-    );
-    vec![
-        pocket_block().unwrap(),
-        half_mold("casing_1_top", &c.mesh, c.parting.plane_mm, true).unwrap(),
-    ]
+    let mut pieces = vec![pocket_block().unwrap()];
+    pieces.extend(reference_mold_setups().1);
+    pieces
+}
+
+#[test]
+fn every_milled_piece_gets_a_program_for_each_setup() {
+    let (set, setups) = reference_mold_setups();
+    for (_, p) in set.pieces() {
+        let programs: Vec<&PieceToMachine> = setups
+            .iter()
+            .filter(|s| s.mold_piece == p.file_stem)
+            .collect();
+        let want = p.machining_side.iter().count() + p.further_setups.len();
+        assert_eq!(programs.len(), want, "{}", p.file_stem);
+        // A further setup forms only what no earlier setup sees, and each
+        // forms something.
+        for s in programs.iter().skip(1) {
+            let faces = s
+                .cut_faces
+                .as_ref()
+                .expect("a further setup names its faces");
+            assert!(faces.iter().any(|&f| f), "{}", s.name);
+        }
+    }
+    // The halves whose pin seats and slots run under the parting face
+    // are cut again from a side.
+    let halves_with_two = set
+        .pieces()
+        .filter(|(_, p)| !p.further_setups.is_empty())
+        .count();
+    assert!(halves_with_two >= 1, "no piece needed a second setup");
 }
 
 #[test]
@@ -47,15 +68,11 @@ fn reference_programs_neither_gouge_nor_leave_more_than_the_scallop() {
                 .collect::<Vec<_>>()
         );
         assert!(v.max_gouge_mm < 0.003, "{}: gouge {v:?}", p.piece);
-        // The casing block still leaves ~0.04 mm in one spot (see the
-        // issue-11 note); the closed-form pocket must be within the limit.
-        if p.piece == "pocket_block" {
-            assert!(
-                v.max_leftover_mm <= v.leftover_limit_mm,
-                "{}: leftover {v:?}",
-                p.piece
-            );
-        }
+        assert!(
+            v.max_leftover_mm <= v.leftover_limit_mm,
+            "{}: leftover {v:?}",
+            p.piece
+        );
         assert!(v.removed_mm3 > 0.0);
         // LinuxCNC's interpreter accepts the program, and the time from its
         // canonical moves (feeds it sets, rapids at the table's rate, its
@@ -111,9 +128,9 @@ fn a_shifted_program_is_caught_as_a_gouge() {
     let none = vec![false; target.z.len()];
     let start = [0.0, 0.0, 5.0];
     let (sim, log) = simulate_program(&p.program, &p.tools, &target, 0.0, start).unwrap();
-    let ok = compare(&sim, &target, &mesh, &none, 1.0, 0.0, &log);
+    let ok = compare(&sim, &target, &target, &mesh, &none, 1.0, 0.0, &log);
     let (sim, log) = simulate_program(&shifted, &p.tools, &target, 0.0, start).unwrap();
-    let bad = compare(&sim, &target, &mesh, &none, 1.0, 0.0, &log);
+    let bad = compare(&sim, &target, &target, &mesh, &none, 1.0, 0.0, &log);
     assert!(ok.max_gouge_mm < 0.003, "{ok:?}");
     assert!(bad.max_gouge_mm > 0.05, "{bad:?}");
 }

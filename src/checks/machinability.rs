@@ -519,12 +519,16 @@ struct Reach {
 /// Area of `hf` that neither a flat nor a ball end mill of
 /// `cutter_diameter_mm` reaching `reach_mm` cuts to within
 /// [`LEFT_TOLERANCE_MM`], mm², and the centre of the deepest such cell
-/// (x, y, height). The same analysis as the design check, for a surface
-/// given directly (a mold piece in its machining frame).
+/// (x, y, height), counting only the cells whose centres lie in the (x, y)
+/// box `inside` (the piece: the field's margin round it forms nothing, and
+/// round a block taller than the reach it would read as out of reach).
+/// The same analysis as the design check, for a surface given directly (a
+/// mold piece in its machining frame).
 pub fn unreached_area_mm2(
     hf: &HeightField,
     cutter_diameter_mm: f64,
     reach_mm: f64,
+    inside: [[f64; 2]; 2],
 ) -> (f64, Option<[f64; 3]>) {
     let cutters: Vec<Reach> = [false, true]
         .into_iter()
@@ -539,7 +543,13 @@ pub fn unreached_area_mm2(
     let mut area = 0.0;
     let mut worst: Option<(f64, usize)> = None;
     for k in 0..depth.len() {
-        if reached.iter().any(|r| r[k]) {
+        let (x, y) = (
+            hf.x0 + (k % hf.nx) as f64 * hf.cell,
+            hf.y0 + (k / hf.nx) as f64 * hf.cell,
+        );
+        let [lo, hi] = inside;
+        let outside = x < lo[0] || y < lo[1] || x > hi[0] || y > hi[1];
+        if outside || reached.iter().any(|r| r[k]) {
             continue;
         }
         area += hf.cell * hf.cell;
@@ -591,8 +601,8 @@ fn reached_cells(hf: &HeightField, cutters: &[Reach]) -> (Vec<Vec<bool>>, Vec<f6
 }
 
 /// Checks both stage-1 mold halves of a part against the shop's cutters
-/// (`opts.cutters`; a flat and a ball of `cutter_diameter_mm` reaching
-/// `opts.cutter_flute_length_mm` when the list is empty). Regions the
+/// (`opts.cutters`; with none listed, a flat and a ball of
+/// `cutter_diameter_mm` that reach nothing, so every cavity cell fails). Regions the
 /// largest cutter misses are listed with the cutters that reach them; the
 /// check fails on the area no cutter reaches.
 pub fn check_machinability(
@@ -619,7 +629,7 @@ pub fn check_machinability(
                 ),
                 diameter_mm: cutter_diameter_mm,
                 ball,
-                reach_mm: opts.cutter_flute_length_mm,
+                reach_mm: 0.0,
             });
         }
     }

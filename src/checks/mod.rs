@@ -132,9 +132,6 @@ pub struct CheckOptions {
     /// Gait lift angle α, degrees: the pitch range must reach it and the gait
     /// envelope is l sin α plus the module height.
     pub gait_angle_deg: f64,
-    /// Usable length of cut of the mold cutter, mm. Default 25.4 mm (1 in),
-    /// a long-reach 1/8 in end mill [estimate: no cutter catalog yet].
-    pub cutter_flute_length_mm: f64,
     /// Smallest acceptable transmission angle of a push-rod linkage,
     /// degrees. Default 20°: below it most of the rod force loads the pins
     /// instead of turning the joint (textbooks ask 40° for fast machines;
@@ -165,7 +162,6 @@ impl Default for CheckOptions {
             scope: CheckScope::Full,
             max_section_cm2: 50.0,
             gait_angle_deg: 45.0,
-            cutter_flute_length_mm: 25.4,
             min_transmission_angle_deg: 20.0,
             rom_step_deg: 1.0,
             rom_tolerance_deg: 0.01,
@@ -180,19 +176,19 @@ impl Default for CheckOptions {
 }
 
 impl CheckOptions {
+    /// The longest reach below the holder among the shop's cutters, mm (0
+    /// with none): what the molds stage's reach check grants a cutter.
+    pub fn longest_reach_mm(&self) -> f64 {
+        self.cutters.iter().map(|c| c.reach_mm).fold(0.0, f64::max)
+    }
+
     /// Rejects values out of range, naming the option, its value and what is
     /// allowed.
     pub fn validate(&self) -> Result<(), CheckError> {
-        let rules: [(&'static str, f64, f64, f64); 9] = [
+        let rules: [(&'static str, f64, f64, f64); 8] = [
             ("safety_factor", self.safety_factor, 0.0, 100.0),
             ("max_section_cm2", self.max_section_cm2, 0.0, 10_000.0),
             ("gait_angle_deg", self.gait_angle_deg, 0.0, 90.0),
-            (
-                "cutter_flute_length_mm",
-                self.cutter_flute_length_mm,
-                0.0,
-                500.0,
-            ),
             (
                 "min_transmission_angle_deg",
                 self.min_transmission_angle_deg,

@@ -96,8 +96,6 @@ impl CheckFlags {
                 "--cutters = (none): allowed: at least one catalog cutter".into(),
             ));
         }
-        // The molds stage reads one reach: the longest the shop has.
-        opts.cutter_flute_length_mm = opts.cutters.iter().map(|c| c.reach_mm).fold(0.0, f64::max);
         Ok(opts)
     }
 
@@ -126,7 +124,6 @@ pub(super) fn check_error(e: CheckError) -> CliError {
                 "max_section_cm2" => "--max-section",
                 "gait_angle_deg" => "--gait-angle",
                 "safety_factor" => "--safety-factor",
-                "cutter_flute_length_mm" => "--cutters (reach_mm)",
                 other => other,
             };
             CliError::Input(format!("{flag} = {value}: allowed: {allowed}"))

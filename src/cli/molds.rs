@@ -54,16 +54,22 @@ pub fn run(args: MoldsArgs) -> Result<(), CliError> {
         design.servo.name, design.mold_margin_mm, design.shrinkage_percent
     );
     for m in &set.molds {
-        let flagged = m
+        let not_milled = m
             .pieces
             .iter()
             .filter(|p| p.machining_side.is_none())
             .count();
+        let two_sided = m
+            .pieces
+            .iter()
+            .filter(|p| !p.further_setups.is_empty())
+            .count();
         println!(
-            "  {}: {} pieces ({} with no single machining side), casting {:.2} cm3, stock {} x {} x {} mm",
+            "  {}: {} pieces ({} milled in more than one setup, {} not milled), casting {:.2} cm3, stock {} x {} x {} mm",
             m.name,
             m.pieces.len(),
-            flagged,
+            two_sided,
+            not_milled,
             m.casting_volume_m3 * 1e6,
             m.stock_mm[0],
             m.stock_mm[1],

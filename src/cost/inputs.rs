@@ -155,7 +155,7 @@ pub fn molds_from_set(set: &crate::molds::MoldSet) -> Option<Vec<MoldFigures>> {
             part: m.part.file_stem().to_string(),
             cast_volume_m3: m.casting_volume_m3,
             // Every piece is made: the milled ones get their toolpath time,
-            // the others (turned pins, pieces flagged for a second setup)
+            // the others (turned pins, PTFE shims and sleeves)
             // keep the removal-rate estimate.
             pieces: m
                 .pieces
@@ -182,15 +182,25 @@ pub fn molds_from_set(set: &crate::molds::MoldSet) -> Option<Vec<MoldFigures>> {
     Some(figures)
 }
 
-/// Sets each piece's machining time from the toolpaths (piece name,
-/// seconds); pieces the toolpaths did not cover keep the removal-rate
-/// estimate. Returns how many pieces were matched.
+/// Sets each piece's machining time from the toolpaths (per program: the
+/// mold piece's file stem `<mold>_<piece>` and its seconds; a piece cut in
+/// several setups takes the sum of its programs); pieces the toolpaths did
+/// not cover keep the removal-rate estimate. Returns how many pieces were
+/// matched.
 pub fn apply_machining_times(molds: &mut [MoldFigures], times_s: &[(String, f64)]) -> usize {
     let mut matched = 0;
-    for piece in molds.iter_mut().flat_map(|m| m.pieces.iter_mut()) {
-        if let Some((_, t)) = times_s.iter().find(|(n, _)| *n == piece.name) {
-            piece.machining_min = Some(t / 60.0);
-            matched += 1;
+    for m in molds.iter_mut() {
+        for piece in m.pieces.iter_mut() {
+            let stem = format!("{}_{}", m.name, piece.name);
+            let mine: Vec<f64> = times_s
+                .iter()
+                .filter(|(n, _)| *n == stem)
+                .map(|(_, t)| *t)
+                .collect();
+            if !mine.is_empty() {
+                piece.machining_min = Some(mine.iter().sum::<f64>() / 60.0);
+                matched += 1;
+            }
         }
     }
     matched
@@ -226,21 +236,31 @@ mod tests {
     }
 
     #[test]
-    fn toolpath_times_are_applied_by_piece_name() {
-        let mut molds = vec![MoldFigures {
-            name: "m".into(),
+    fn toolpath_times_are_applied_by_mold_and_piece_and_summed_over_setups() {
+        let mold = |name: &str| MoldFigures {
+            name: name.into(),
             part: "casing_1".into(),
             cast_volume_m3: 1e-5,
             pieces: vec![piece("top", None), piece("bottom", None)],
             source: String::new(),
-        }];
+        };
+        // Two molds with pieces of the same names: each takes its own
+        // programs' time; a piece cut in two setups takes both.
+        let mut molds = vec![mold("m1"), mold("m2")];
         let n = apply_machining_times(
             &mut molds,
-            &[("bottom".into(), 900.0), ("other".into(), 60.0)],
+            &[
+                ("m1_bottom".into(), 900.0),
+                ("m2_top".into(), 600.0),
+                ("m2_top".into(), 120.0),
+                ("other".into(), 60.0),
+            ],
         );
-        assert_eq!(n, 1);
+        assert_eq!(n, 2);
         assert_eq!(molds[0].pieces[1].machining_min, Some(15.0));
         assert_eq!(molds[0].pieces[0].machining_min, None);
+        assert_eq!(molds[1].pieces[0].machining_min, Some(12.0));
+        assert_eq!(molds[1].pieces[1].machining_min, None);
     }
 
     #[test]

@@ -301,11 +301,16 @@ fn reach(piece: &MoldPiece, up: &Vector3<f64>, cutter_mm: f64, opts: &MoldOption
     // so the cutter can run round the piece's outer walls (a grid ending at
     // the piece would fence in the strip between a wall and its edge).
     let around = cutter_mm + 2.0 * opts.machining_grid_mm;
-    let mut hf = mold_height_field(&m, -base, MoldHalf::Top, opts.machining_grid_mm, around);
+    // Columns off the piece stand at the stock's bottom: the Top field
+    // holds −plane there, and turned back that is `base`.
+    let mut hf = mold_height_field(&m, base, MoldHalf::Top, opts.machining_grid_mm, around);
     for h in &mut hf.height {
         *h = -*h;
     }
-    let (area, at) = unreached_area_mm2(&hf, cutter_mm, opts.cutter_flute_length_mm);
+    let inside = m
+        .aabb()
+        .map_or([[0.0; 2]; 2], |b| [[b.min.x, b.min.y], [b.max.x, b.max.y]]);
+    let (area, at) = unreached_area_mm2(&hf, cutter_mm, opts.cutter_reach_mm, inside);
     let detail = match at {
         Some(p) => format!(
             "{area:.1} mm2 the {cutter_mm} mm flat and ball miss from {} (deepest at {:.1}, {:.1} in the machining frame)",

@@ -23,6 +23,7 @@ pub mod manifest;
 pub mod openings;
 mod parting;
 mod sides;
+pub use sides::faces_cut_from;
 pub mod solids;
 mod stage1;
 mod stage2;
@@ -48,8 +49,9 @@ pub struct MoldOptions {
     /// Cell size of the cutter-reachability height fields, mm (the
     /// machinability check's analysis).
     pub machining_grid_mm: f64,
-    /// Usable length of cut of the mold cutter, mm.
-    pub cutter_flute_length_mm: f64,
+    /// Reach below the holder of the mold cutter, mm: the longest of the
+    /// shop's cutters (`CheckOptions::cutters`).
+    pub cutter_reach_mm: f64,
     /// Run the mold checks (reachability, demolding, interference, walls).
     pub run_checks: bool,
 }
@@ -66,7 +68,8 @@ impl MoldOptions {
     pub fn from_checks(opts: &CheckOptions) -> Self {
         MoldOptions {
             machining_grid_mm: opts.machining_grid_mm,
-            cutter_flute_length_mm: opts.cutter_flute_length_mm,
+            // The molds stage reads one reach: the longest the shop has.
+            cutter_reach_mm: opts.longest_reach_mm(),
             run_checks: true,
         }
     }

@@ -4,8 +4,10 @@
 //! every face the cutter must form can be seen from above: faces turned
 //! towards the spindle or standing vertical must have nothing of the piece
 //! above them, and faces turned away may only lie on the stock's bottom
-//! plane (the board's own face, not cut). A piece no axis direction passes
-//! (a round pin) cannot be cut from one side and is flagged.
+//! plane (the board's own face, not cut). A half no single side serves (a
+//! pin seat bored through a wall under the parting face) is cut in further
+//! setups from the axis sides that see the rest; a core no axis direction
+//! passes (a round pin) is turned, not milled, and is flagged.
 
 use super::{MachiningSide, MoldPiece, PieceKind};
 use crate::checks::raycast::TriangleSoup;
@@ -27,40 +29,60 @@ const FACES: [(&str, [f64; 3]); 6] = [
     ("-y", [0.0, -1.0, 0.0]),
 ];
 
-/// True when `mesh` is cut entirely from the side facing `up`.
-pub fn cut_from(mesh: &Mesh, up: &Vector3<f64>) -> bool {
+/// Per triangle of `mesh`: whether a cutter coming down along `-up` forms
+/// it (a face turned away counts only on the stock's bottom plane).
+pub fn faces_cut_from(mesh: &Mesh, up: &Vector3<f64>) -> Vec<bool> {
     let soup = TriangleSoup::new(mesh);
     let base = mesh
         .vertices
         .iter()
         .map(|p| p.coords.dot(up))
         .fold(f64::INFINITY, f64::min);
-    (0..mesh.triangles.len()).all(|t| {
-        let n = soup.normal[t];
-        if soup.area[t] <= 0.0 {
-            return true;
-        }
-        let c = n.dot(up);
-        if c < -VERTICAL_COS {
-            return mesh
-                .triangle_points(t)
-                .iter()
-                .all(|p| p.coords.dot(up) - base < ON_BASE_MM);
-        }
-        soup.samples(t).iter().all(|p| {
-            soup.first_hit(&(p + n * 1e-5), up, 1e-6, |_| true)
-                .is_none()
+    (0..mesh.triangles.len())
+        .map(|t| {
+            let n = soup.normal[t];
+            if soup.area[t] <= 0.0 {
+                return true;
+            }
+            let c = n.dot(up);
+            if c < -VERTICAL_COS {
+                return mesh
+                    .triangle_points(t)
+                    .iter()
+                    .all(|p| p.coords.dot(up) - base < ON_BASE_MM);
+            }
+            soup.samples(t).iter().all(|p| {
+                soup.first_hit(&(p + n * 1e-5), up, 1e-6, |_| true)
+                    .is_none()
+            })
         })
-    })
+        .collect()
 }
 
-/// The machining side of a piece of `kind` that pulls along `pull`, or why
-/// it has none.
-pub fn machining_side(
-    mesh: &Mesh,
-    kind: PieceKind,
-    pull: [f64; 3],
-) -> (Option<MachiningSide>, Option<String>) {
+/// How a piece is milled: its first setup, the further setups that cut
+/// what the first cannot see, and why it has none or what no setup sees.
+pub struct Setups {
+    /// The first setup (`None`: not milled).
+    pub first: Option<MachiningSide>,
+    /// Further setups, in the order they are cut.
+    pub further: Vec<MachiningSide>,
+    /// Why the piece is not milled, or what no setup forms.
+    pub flag: Option<String>,
+}
+
+fn side(face: &str, up: [f64; 3]) -> MachiningSide {
+    MachiningSide {
+        face: face.into(),
+        up,
+    }
+}
+
+/// The machining setups of a piece of `kind` that pulls along `pull`. A
+/// single side that sees every forming face is preferred (the parting face
+/// of a half first). A half no single side serves is cut from its parting
+/// face first, then from the axis sides that see the most of what is still
+/// uncut (by area), until every face is formed or no side adds any.
+pub fn machining_setups(mesh: &Mesh, kind: PieceKind, pull: [f64; 3]) -> Setups {
     // A half is cut from its parting face; a core lying flat, from +z.
     let preferred = match kind {
         PieceKind::Half => [-pull[0], -pull[1], -pull[2]],
@@ -68,24 +90,77 @@ pub fn machining_side(
     };
     let mut order: Vec<(&str, [f64; 3])> = FACES.to_vec();
     order.sort_by_key(|(_, u)| u != &preferred);
-    for (face, up) in order {
-        if cut_from(mesh, &Vector3::from(up)) {
-            return (
-                Some(MachiningSide {
-                    face: face.into(),
-                    up,
-                }),
-                None,
-            );
+    let seen: Vec<Vec<bool>> = order
+        .iter()
+        .map(|(_, up)| faces_cut_from(mesh, &Vector3::from(*up)))
+        .collect();
+    if let Some(k) = seen.iter().position(|s| s.iter().all(|&c| c)) {
+        return Setups {
+            first: Some(side(order[k].0, order[k].1)),
+            further: Vec::new(),
+            flag: None,
+        };
+    }
+    if kind != PieceKind::Half {
+        return Setups {
+            first: None,
+            further: Vec::new(),
+            flag: Some(
+                "no single side sees every forming face (a round pin: turned on a lathe, not milled)"
+                    .into(),
+            ),
+        };
+    }
+    let area: Vec<f64> = (0..mesh.triangles.len())
+        .map(|t| {
+            let [a, b, c] = mesh.triangle_points(t);
+            0.5 * (b - a).cross(&(c - a)).norm()
+        })
+        .collect();
+    let mut uncut: Vec<bool> = seen[0].iter().map(|&c| !c).collect();
+    let mut further = Vec::new();
+    loop {
+        let gain = |s: &Vec<bool>| -> f64 {
+            (0..uncut.len())
+                .filter(|&t| uncut[t] && s[t])
+                .map(|t| area[t])
+                .sum()
+        };
+        let best = (1..order.len())
+            .map(|k| (k, gain(&seen[k])))
+            .filter(|&(_, g)| g > 0.0)
+            .max_by(|a, b| a.1.total_cmp(&b.1).then(b.0.cmp(&a.0)));
+        let Some((k, _)) = best else { break };
+        further.push(side(order[k].0, order[k].1));
+        for (u, &c) in uncut.iter_mut().zip(&seen[k]) {
+            *u = *u && !c;
         }
     }
-    let why = match kind {
-        PieceKind::Core => {
-            "no single side sees every forming face (a round pin: turned on a lathe, not milled)"
-        }
-        _ => "no single side sees every forming face: needs a second setup",
-    };
-    (None, Some(why.into()))
+    let left: Vec<usize> = (0..uncut.len()).filter(|&t| uncut[t]).collect();
+    let flag = (!left.is_empty()).then(|| unseen_faces(mesh, &left, &area));
+    Setups {
+        first: Some(side(order[0].0, order[0].1)),
+        further,
+        flag,
+    }
+}
+
+/// What no setup forms: the faces' area and their centre.
+fn unseen_faces(mesh: &Mesh, faces: &[usize], area: &[f64]) -> String {
+    let total: f64 = faces.iter().map(|&t| area[t]).sum();
+    let mut c = Vector3::zeros();
+    for &t in faces {
+        let [a, b, d] = mesh.triangle_points(t);
+        c += (a.coords + b.coords + d.coords) / 3.0 * area[t];
+    }
+    let c = c / total.max(f64::MIN_POSITIVE);
+    format!(
+        "{total:.1} mm2 of forming faces ({} triangles, centred at {:.1}, {:.1}, {:.1}) seen from no axis side: a 3-axis mill cannot form them",
+        faces.len(),
+        c.x,
+        c.y,
+        c.z
+    )
 }
 
 impl MoldPiece {
@@ -94,6 +169,7 @@ impl MoldPiece {
     pub fn turned(self) -> Self {
         MoldPiece {
             machining_side: None,
+            further_setups: Vec::new(),
             machining_flag: Some(
                 "a round pin: turned on a lathe from rod, not milled from one side".into(),
             ),
@@ -105,6 +181,7 @@ impl MoldPiece {
     pub fn cut_from_tube(self) -> Self {
         MoldPiece {
             machining_side: None,
+            further_setups: Vec::new(),
             machining_flag: Some(
                 "a release sleeve: cut to length from PTFE tube, not milled".into(),
             ),
@@ -116,6 +193,7 @@ impl MoldPiece {
     pub fn cut_from_sheet(self) -> Self {
         MoldPiece {
             machining_side: None,
+            further_setups: Vec::new(),
             machining_flag: Some(
                 "a release shim: cut from PTFE sheet of the joint gap's thickness, not milled"
                     .into(),
@@ -131,7 +209,7 @@ impl MoldPiece {
             min: nalgebra::Point3::origin(),
             max: nalgebra::Point3::origin(),
         });
-        let (machining_side, machining_flag) = machining_side(&mesh, kind, pull);
+        let setups = machining_setups(&mesh, kind, pull);
         MoldPiece {
             name: name.into(),
             kind,
@@ -141,8 +219,9 @@ impl MoldPiece {
             bbox_max_mm: b.max.into(),
             mesh,
             pull_direction: pull,
-            machining_side,
-            machining_flag,
+            machining_side: setups.first,
+            further_setups: setups.further,
+            machining_flag: setups.flag,
         }
     }
 }

@@ -65,11 +65,13 @@ pub struct MoldPiece {
     pub mesh: Mesh,
     /// Unit direction the piece moves to leave the cast part.
     pub pull_direction: [f64; 3],
-    /// The face a 3-axis mill cuts the piece from; `None` when no single
-    /// side reaches every surface that forms the part (see
-    /// `machining_flag`).
+    /// The face a 3-axis mill cuts the piece from first; `None` when the
+    /// piece is not milled (see `machining_flag`).
     pub machining_side: Option<MachiningSide>,
-    /// Why the piece cannot be cut from one side, when it cannot.
+    /// Further setups, refixtured with another face up, that cut what the
+    /// first cannot see (a bore through a wall); empty for most pieces.
+    pub further_setups: Vec<MachiningSide>,
+    /// Why the piece is not milled, or what no setup can form.
     pub machining_flag: Option<String>,
     /// Bounding box, smallest corner, mm.
     pub bbox_min_mm: [f64; 3],

@@ -19,6 +19,9 @@ use std::fmt::Write;
 pub struct ProgramHeader<'a> {
     /// Piece name.
     pub piece: &'a str,
+    /// Which setup of which mold piece, and the face up, e.g. `setup 2 of
+    /// stage1_casing_1_top, its +y face towards the spindle`.
+    pub setup: &'a str,
     /// Stock size x, y, z, mm.
     pub stock_mm: [f64; 3],
     /// Rapid height above the stock top (work z = 0), mm.
@@ -43,6 +46,7 @@ pub fn write_program(h: &ProgramHeader, ops: &[Operation]) -> String {
     let mut g = String::new();
     let _ = writeln!(g, "%");
     let _ = writeln!(g, "(modgen mold toolpath: {})", h.piece);
+    let _ = writeln!(g, "({})", h.setup);
     let _ = writeln!(
         g,
         "(stock {} x {} x {} mm; work zero G54 at the stock's x/y minimum corner, top face)",

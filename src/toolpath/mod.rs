@@ -45,20 +45,47 @@ use crate::catalog::Catalog;
 use crate::geometry::Mesh;
 use serde::Serialize;
 
-/// A piece to machine, in its machining frame: +z points to the spindle,
-/// the stock box holds the piece.
+/// A piece to machine in one setup, in that setup's machining frame: +z
+/// points to the spindle, the stock box holds the piece.
 #[derive(Debug, Clone)]
 pub struct PieceToMachine {
-    /// Name (the program's file stem).
+    /// Name (the program's file stem): the mold piece's stem for its first
+    /// setup, `<stem>_setup<k>` for a further one.
     pub name: String,
+    /// The mold piece's file stem.
+    pub mold_piece: String,
+    /// Setup number, 1 for the first.
+    pub setup: usize,
+    /// The piece's face towards the spindle in this setup, e.g. `+y`.
+    pub side: String,
     /// The piece's solid.
     pub mesh: Mesh,
+    /// The triangles a further setup must form (those no earlier setup
+    /// sees); `None` for a first setup, which cuts all it sees.
+    pub cut_faces: Option<Vec<bool>>,
     /// Stock box minimum corner, mm.
     pub stock_min: [f64; 3],
     /// Stock box maximum corner, mm.
     pub stock_max: [f64; 3],
     /// The stock material (a catalog `machining` table's material).
     pub material: String,
+}
+
+impl PieceToMachine {
+    /// A piece cut whole in one setup from its `+z` face.
+    pub fn one_setup(name: &str, mesh: Mesh, lo: [f64; 3], hi: [f64; 3], material: &str) -> Self {
+        PieceToMachine {
+            name: name.into(),
+            mold_piece: name.into(),
+            setup: 1,
+            side: "+z".into(),
+            mesh,
+            cut_faces: None,
+            stock_min: lo,
+            stock_max: hi,
+            material: material.into(),
+        }
+    }
 }
 
 /// Settings of the toolpath stage.

@@ -2,6 +2,7 @@
 
 use super::cutter::Tool;
 use super::drop_cutter::DropCutter;
+use super::height_grid::HeightGrid;
 use serde::Serialize;
 
 /// One straight move, to a tip position in mm.
@@ -28,6 +29,10 @@ pub enum OperationKind {
     /// Raster and waterline with a smaller cutter where the finishing
     /// cutter could not reach.
     Rest,
+    /// Single plunges of a ball where the passes left material it reaches
+    /// (a bore barely wider than the cutter, which no raster row crosses
+    /// at its centre).
+    RestPlunge,
 }
 
 /// One operation of one tool.
@@ -60,11 +65,41 @@ pub struct ClSurface<'a> {
     pub floor_z: f64,
     /// Added to every height (stock to leave for roughing), mm.
     pub offset_z: f64,
+    /// The cells the tool works in (a further setup's zone); outside them
+    /// the tip stays on the stock top, z = 0. `None`: everywhere.
+    pub within: Option<&'a CellMask>,
+}
+
+/// A set of cells of a grid.
+#[derive(Debug, Clone)]
+pub struct CellMask {
+    /// The grid's shape (its heights unused).
+    pub grid: HeightGrid,
+    /// Per cell, row-major.
+    pub cells: Vec<bool>,
+}
+
+impl CellMask {
+    /// Whether the cell holding (x, y) is in the set (points off the grid
+    /// take the nearest cell).
+    pub fn contains(&self, x: f64, y: f64) -> bool {
+        let g = &self.grid;
+        let i = ((x - g.x0) / g.cell_mm)
+            .round()
+            .clamp(0.0, g.nx as f64 - 1.0) as usize;
+        let j = ((y - g.y0) / g.cell_mm)
+            .round()
+            .clamp(0.0, g.ny as f64 - 1.0) as usize;
+        self.cells[j * g.nx + i]
+    }
 }
 
 impl ClSurface<'_> {
     /// Tip height at (x, y), mm.
     pub fn z(&self, x: f64, y: f64) -> f64 {
+        if self.within.is_some_and(|m| !m.contains(x, y)) {
+            return 0.0;
+        }
         self.dc
             .tip_z(x, y)
             .map_or(self.floor_z, |z| (z + self.offset_z).max(self.floor_z))

@@ -5,7 +5,7 @@ use super::cutter::{CutterShape, Tool};
 use super::drop_cutter::DropCutter;
 use super::gcode::{tool_table, write_program, ProgramHeader};
 use super::height_grid::HeightGrid;
-use super::path::{ClSurface, Clearance, Operation, OperationKind};
+use super::path::{CellMask, ClSurface, Clearance, Operation, OperationKind};
 use super::raster::{passes_operation, raster_rows};
 use super::reach::{dilate, left_mask, reachable_surface};
 use super::roughing::{roughing, RoughingPlan};
@@ -44,14 +44,20 @@ pub struct OperationSummary {
     pub removed_mm3: f64,
 }
 
-/// The toolpaths of one piece.
+/// The toolpaths of one piece in one setup.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct PieceToolpaths {
-    /// Piece name (the program is `<name>.nc`).
+    /// Program name (the program is `<name>.nc`).
     pub piece: String,
+    /// The mold piece's file stem.
+    pub mold_piece: String,
+    /// Setup number, 1 for the first.
+    pub setup: usize,
+    /// The piece's face towards the spindle, e.g. `+y`.
+    pub side: String,
     /// Stock size, mm.
     pub stock_mm: [f64; 3],
-    /// Deepest target point below the stock top, mm.
+    /// Deepest point the setup cuts below the stock top, mm.
     pub cavity_depth_mm: f64,
     /// The tools in the order used.
     pub tools: Vec<Tool>,
@@ -101,8 +107,82 @@ fn pick<'a>(
         .copied()
 }
 
-/// Plans, writes and verifies the program of one piece. `cutters` are the
-/// catalog's, numbered as in the shop's tool table.
+/// How far past the lowest face a further setup must form its cutters go,
+/// mm: a seat bored through a wall is cut on into the opening the first
+/// setup made (air there), so its wall is formed to its end.
+const BREAKTHROUGH_MM: f64 = 0.5;
+
+/// Where a further setup works: the cells over the faces it must form,
+/// grown by a cutter and two cells, and the depth of the lowest of them
+/// (below it lies what the first setup cut).
+struct SetupZone {
+    mask: CellMask,
+    floor_z: f64,
+}
+
+/// The zone of the triangles `faces` of `mesh` (work frame) on `grid`, the
+/// cells grown by `grow_mm`; `None` when no triangle is marked.
+fn setup_zone(mesh: &Mesh, faces: &[bool], grid: &HeightGrid, grow_mm: f64) -> Option<SetupZone> {
+    let mut cells = vec![false; grid.nx * grid.ny];
+    let mut floor_z = f64::INFINITY;
+    for t in (0..mesh.triangles.len()).filter(|&t| faces.get(t) == Some(&true)) {
+        let pts = mesh.triangle_points(t);
+        let lo = |k: usize| pts.iter().map(|p| p[k]).fold(f64::INFINITY, f64::min);
+        let hi = |k: usize| pts.iter().map(|p| p[k]).fold(f64::NEG_INFINITY, f64::max);
+        floor_z = floor_z.min(lo(2));
+        let (Some((i0, i1)), Some((j0, j1))) = (
+            grid.span(0, lo(0) - grow_mm, hi(0) + grow_mm),
+            grid.span(1, lo(1) - grow_mm, hi(1) + grow_mm),
+        ) else {
+            continue;
+        };
+        for j in j0..=j1 {
+            for i in i0..=i1 {
+                cells[j * grid.nx + i] = true;
+            }
+        }
+    }
+    floor_z.is_finite().then(|| SetupZone {
+        mask: CellMask {
+            grid: grid.clone_shape(),
+            cells,
+        },
+        floor_z,
+    })
+}
+
+/// The cutters of one setup: roughing, finishing and (when the catalog has
+/// a smaller ball) rest. A first setup roughs with the largest flat that
+/// reaches `depth`; a further one cuts bores and slots, so it roughs with
+/// the smallest.
+fn setup_tools(
+    piece: &PieceToMachine,
+    cutters: &[(u32, &Cutter)],
+    m: &Machining,
+    depth: f64,
+    further: bool,
+) -> Result<(Tool, Tool, Option<Tool>), ToolpathError> {
+    let none = |what: &str| ToolpathError::NoCutter {
+        piece: piece.name.clone(),
+        reason: format!("the catalog has no {what} cutter"),
+    };
+    let rough_c = pick(cutters, "flat", depth, further).ok_or_else(|| none("flat"))?;
+    let finish_c = pick(cutters, "ball", depth, false).ok_or_else(|| none("ball"))?;
+    let smaller: Vec<(u32, &Cutter)> = cutters
+        .iter()
+        .filter(|(_, c)| c.diameter_mm < finish_c.1.diameter_mm)
+        .copied()
+        .collect();
+    let rest_c = pick(&smaller, "ball", depth, true);
+    Ok((
+        Tool::from_catalog(rough_c.0, rough_c.1, m),
+        Tool::from_catalog(finish_c.0, finish_c.1, m),
+        rest_c.map(|c| Tool::from_catalog(c.0, c.1, m)),
+    ))
+}
+
+/// Plans, writes and verifies the program of one piece in one setup.
+/// `cutters` are the catalog's, numbered as in the shop's tool table.
 pub fn plan_piece(
     piece: &PieceToMachine,
     cutters: &[(u32, &Cutter)],
@@ -121,27 +201,50 @@ pub fn plan_piece(
     let bottom = -size[2];
     let grid = HeightGrid::level(wlo, whi, opts.grid_mm, 0.0);
     let target = grid.top_of(&mesh, bottom);
-    let depth = -target.z.iter().copied().fold(0.0, f64::min);
-    let none = |what: &str| ToolpathError::NoCutter {
-        piece: piece.name.clone(),
-        reason: format!("the catalog has no {what} cutter"),
-    };
-    let rough_c = pick(cutters, "flat", depth, false).ok_or_else(|| none("flat"))?;
-    let finish_c = pick(cutters, "ball", depth, false).ok_or_else(|| none("ball"))?;
-    let smaller: Vec<(u32, &Cutter)> = cutters
+    // A further setup works only over the faces it must form, down to a
+    // little past the lowest of them; the largest catalog cutter bounds
+    // how far round them its cutters stand.
+    let widest = cutters
         .iter()
-        .filter(|(_, c)| c.diameter_mm < finish_c.1.diameter_mm)
+        .map(|(_, c)| 0.5 * c.diameter_mm)
+        .fold(0.0, f64::max);
+    let zone = match &piece.cut_faces {
+        None => None,
+        Some(f) => Some(
+            setup_zone(&mesh, f, &grid, widest + 2.0 * grid.cell_mm).ok_or_else(|| {
+                ToolpathError::EmptyPiece(format!("{} (its setup forms no face)", piece.name))
+            })?,
+        ),
+    };
+    // The surface each leftover is measured against: the target, and in a
+    // further setup only its zone, no deeper than its lowest face.
+    let mut leftover_target = target.clone();
+    if let Some(z) = &zone {
+        for (t, &inside) in leftover_target.z.iter_mut().zip(&z.mask.cells) {
+            *t = if inside {
+                t.max(z.floor_z)
+            } else {
+                f64::INFINITY
+            };
+        }
+    }
+    let depth = -leftover_target
+        .z
+        .iter()
         .copied()
-        .collect();
-    let rest_c = pick(&smaller, "ball", depth, true);
-    let rough = Tool::from_catalog(rough_c.0, rough_c.1, m);
-    let finish = Tool::from_catalog(finish_c.0, finish_c.1, m);
-    let rest = rest_c.map(|c| Tool::from_catalog(c.0, c.1, m));
+        .filter(|z| z.is_finite())
+        .fold(0.0, f64::min);
+    let (rough, finish, rest) = setup_tools(piece, cutters, m, depth, zone.is_some())?;
     let clear = Clearance {
         safe_z: opts.clearance_mm,
         approach_z: 1.0_f64.min(0.5 * opts.clearance_mm),
     };
-    let floor = |t: &Tool| bottom.max(-t.reach_mm);
+    let floor = |t: &Tool| {
+        let f = bottom.max(-t.reach_mm);
+        zone.as_ref()
+            .map_or(f, |z| f.max(z.floor_z - t.radius_mm - BREAKTHROUGH_MM))
+    };
+    let within = zone.as_ref().map(|z| &z.mask);
 
     let mut ops = Vec::new();
     // Roughing with the stock to leave (radius R + s, raised by s).
@@ -151,6 +254,7 @@ pub fn plan_piece(
         dc: &dc_rough,
         floor_z: floor(&rough),
         offset_z: s,
+        within,
     };
     let plan = RoughingPlan {
         lo: wlo,
@@ -163,12 +267,13 @@ pub fn plan_piece(
     ops.push(roughing(&rough, &cl_rough, &plan, clear));
 
     // Finishing, then rest with the smaller ball where finishing cannot reach.
-    let ball_ops = |tool: &Tool, only: Option<&[bool]>| -> (Vec<Operation>, HeightGrid) {
+    let ball_ops = |tool: &Tool, only: Option<&[bool]>, kind: [OperationKind; 2]| {
         let dc = DropCutter::new(&mesh, CutterShape::Ball, tool.radius_mm);
         let cl = ClSurface {
             dc: &dc,
             floor_z: floor(tool),
             offset_z: 0.0,
+            within,
         };
         let step = flat_stepover_mm(tool.radius_mm, m.scallop_mm);
         let half = std::f64::consts::FRAC_1_SQRT_2;
@@ -181,37 +286,42 @@ pub fn plan_piece(
         let wl_grid = ClGrid::sample(&cl, wlo, whi, opts.grid_mm);
         let walls = keep(waterlines(&cl, &wl_grid, step * half));
         let reached = reachable_surface(&grid, tool, &cl);
-        let (k1, k2) = if only.is_some() {
-            (OperationKind::Rest, OperationKind::Rest)
-        } else {
-            (
-                OperationKind::FinishingRaster,
-                OperationKind::FinishingWaterline,
-            )
-        };
-        let mut v = vec![passes_operation(k1, tool, &cl, &rows, clear)];
+        let mut v = vec![passes_operation(kind[0], tool, &cl, &rows, clear)];
         if !walls.is_empty() {
-            v.push(passes_operation(k2, tool, &cl, &walls, clear));
+            v.push(passes_operation(kind[1], tool, &cl, &walls, clear));
         }
         (v, reached)
     };
     let limit = m.scallop_mm + opts.repeatability_mm;
-    let (finish_ops, reached_finish) = ball_ops(&finish, None);
+    let finishing = [
+        OperationKind::FinishingRaster,
+        OperationKind::FinishingWaterline,
+    ];
+    let (finish_ops, reached_finish) =
+        ball_ops(&finish, within.map(|z| z.cells.as_slice()), finishing);
     ops.extend(finish_ops);
     let mut reached = reached_finish;
     if let Some(rest) = &rest {
-        let left = left_mask(&reached, &target, limit);
+        let left = left_mask(&reached, &leftover_target, limit);
         if left.iter().any(|&l| l) {
             let k = (rest.radius_mm / grid.cell_mm).ceil() as usize + 2;
-            let zone = dilate(&left, grid.nx, grid.ny, k);
-            let (rest_ops, reached_rest) = ball_ops(rest, Some(&zone));
-            ops.extend(rest_ops.into_iter().filter(|o| o.moves.len() > 1));
+            let mut zone_rest = dilate(&left, grid.nx, grid.ny, k);
+            if let Some(z) = within {
+                for (r, &inside) in zone_rest.iter_mut().zip(&z.cells) {
+                    *r &= inside;
+                }
+            }
+            let rest_kind = [OperationKind::Rest, OperationKind::Rest];
+            let (rest_ops, reached_rest) = ball_ops(rest, Some(&zone_rest), rest_kind);
+            ops.extend(rest_ops);
             for (a, b) in reached.z.iter_mut().zip(&reached_rest.z) {
                 *a = a.min(*b);
             }
         }
     }
-    let unreachable = left_mask(&reached, &target, limit);
+    // An operation that found nothing to cut in its zone is left out.
+    ops.retain(|o| o.moves.len() > 1);
+    let unreachable = left_mask(&reached, &leftover_target, limit);
 
     // Program, tool table, simulation, times.
     let mut tools: Vec<Tool> = Vec::new();
@@ -220,19 +330,66 @@ pub fn plan_piece(
             tools.push(o.tool.clone());
         }
     }
+    let setup = format!(
+        "setup {} of {}, its {} face towards the spindle",
+        piece.setup, piece.mold_piece, piece.side
+    );
     let header = ProgramHeader {
         piece: &piece.name,
+        setup: &setup,
         stock_mm: size,
         safe_z: clear.safe_z,
     };
-    let program = write_program(&header, &ops);
     let start = [0.0, 0.0, clear.safe_z];
-    let (sim, log) = simulate_program(&program, &tools, &target, 0.0, start)?;
-    let verification = compare(&sim, &target, &mesh, &unreachable, limit, 0.0, &log);
+    let mut program = write_program(&header, &ops);
+    let (mut sim, mut log) = simulate_program(&program, &tools, &target, 0.0, start)?;
+    // Rest plunges where the passes still left material a cutter reaches.
+    let ball_tools: Vec<&Tool> = std::iter::once(&finish).chain(rest.as_ref()).collect();
+    let mut plunge_ops = Vec::new();
+    for tool in ball_tools.iter().rev() {
+        let dc = DropCutter::new(&mesh, CutterShape::Ball, tool.radius_mm);
+        let cl = ClSurface {
+            dc: &dc,
+            floor_z: floor(tool),
+            offset_z: 0.0,
+            within,
+        };
+        let pts = plunge_points(&sim, &leftover_target, limit, tool, &cl);
+        if !pts.is_empty() {
+            let passes: Vec<Vec<[f64; 3]>> = pts.into_iter().map(|p| vec![p]).collect();
+            let op = passes_operation(OperationKind::RestPlunge, tool, &cl, &passes, clear);
+            // What this tool's plunges leave is what the next tool sees.
+            let mut with = ops.clone();
+            with.extend(plunge_ops.iter().cloned());
+            with.push(op.clone());
+            let (s2, _) =
+                simulate_program(&write_program(&header, &with), &tools, &target, 0.0, start)?;
+            sim = s2;
+            plunge_ops.push(op);
+        }
+    }
+    if !plunge_ops.is_empty() {
+        ops.extend(plunge_ops);
+        program = write_program(&header, &ops);
+        (sim, log) = simulate_program(&program, &tools, &target, 0.0, start)?;
+    }
+    let verification = compare(
+        &sim,
+        &target,
+        &leftover_target,
+        &mesh,
+        &unreachable,
+        limit,
+        0.0,
+        &log,
+    );
     let operations = summarise(&ops, &log.removed_mm3, m, start);
     let machining_time_s = operations.iter().map(|o| o.time_s).sum();
     Ok(PieceToolpaths {
         piece: piece.name.clone(),
+        mold_piece: piece.mold_piece.clone(),
+        setup: piece.setup,
+        side: piece.side.clone(),
         stock_mm: size,
         cavity_depth_mm: depth,
         tool_table: tool_table(&tools),
@@ -242,6 +399,64 @@ pub fn plan_piece(
         verification,
         program,
     })
+}
+
+/// Where `tool` must plunge so that no cell the program left above
+/// `leftover_target` + `limit` stays there when the tool can reach it: for
+/// each such cell p, the cutter position q within a radius that the reach
+/// model takes (the least cl(q) + profile(|p − q|)), when that is within
+/// the limit. Positions on the grid's cell centres, in row order, each once.
+fn plunge_points(
+    sim: &HeightGrid,
+    leftover_target: &HeightGrid,
+    limit: f64,
+    tool: &Tool,
+    cl: &ClSurface,
+) -> Vec<[f64; 3]> {
+    use std::collections::BTreeMap;
+    let k = (tool.radius_mm / sim.cell_mm).floor() as i64;
+    let (nx, ny) = (sim.nx as i64, sim.ny as i64);
+    let mut cl_at: BTreeMap<usize, f64> = BTreeMap::new();
+    let mut chosen: BTreeMap<usize, f64> = BTreeMap::new();
+    for j in 0..ny {
+        for i in 0..nx {
+            let c = (j * nx + i) as usize;
+            let t = leftover_target.z[c];
+            if !(t.is_finite() && sim.z[c] - t > limit) {
+                continue;
+            }
+            let mut best: Option<(f64, usize)> = None;
+            for dj in -k..=k {
+                for di in -k..=k {
+                    let (ii, jj) = (i + di, j + dj);
+                    let d = ((di * di + dj * dj) as f64).sqrt() * sim.cell_mm;
+                    if ii < 0 || jj < 0 || ii >= nx || jj >= ny || d > tool.radius_mm {
+                        continue;
+                    }
+                    let q = (jj * nx + ii) as usize;
+                    let z = *cl_at.entry(q).or_insert_with(|| {
+                        let (x, y) = sim.xy(ii as usize, jj as usize);
+                        cl.z(x, y)
+                    });
+                    let v = z + tool.profile_mm(d);
+                    if best.is_none_or(|(b, _)| v < b) {
+                        best = Some((v, q));
+                    }
+                }
+            }
+            if let Some((v, q)) = best.filter(|(v, _)| *v <= t + limit) {
+                let _ = v;
+                chosen.insert(q, cl_at[&q]);
+            }
+        }
+    }
+    chosen
+        .into_iter()
+        .map(|(q, z)| {
+            let (x, y) = sim.xy(q % sim.nx, q / sim.nx);
+            [x, y, z]
+        })
+        .collect()
 }
 
 /// Per-operation figures, with the material each removed in the

@@ -30,16 +30,29 @@ pub fn row_points(cl: &ClSurface, xa: f64, xb: f64, y: f64, step: f64) -> Vec<[f
 }
 
 /// Pushes the points after `a` up to `b`, halving where the chord is off.
+/// A span still off at the smallest size is a cliff of the cutter-location
+/// surface (a ball leaving a vertex at its equator drops at once to the
+/// floor below): it is crossed as a step, rising at the low end or
+/// descending at the far one, never on the diagonal, which would sweep the
+/// cutter's side through the edge above.
 fn refine(cl: &ClSurface, a: [f64; 3], b: [f64; 3], out: &mut Vec<[f64; 3]>) {
     let span = ((b[0] - a[0]).powi(2) + (b[1] - a[1]).powi(2)).sqrt();
-    if span > MIN_SPAN_MM {
-        let (mx, my) = (0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1]));
-        let mz = cl.z(mx, my);
-        if (mz - 0.5 * (a[2] + b[2])).abs() > CHORD_TOLERANCE_MM {
-            let m = [mx, my, mz];
-            refine(cl, a, m, out);
-            refine(cl, m, b, out);
-            return;
+    let (mx, my) = (0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1]));
+    let mz = cl.z(mx, my);
+    let off = (mz - 0.5 * (a[2] + b[2])).abs() > CHORD_TOLERANCE_MM;
+    if off && span > MIN_SPAN_MM {
+        let m = [mx, my, mz];
+        refine(cl, a, m, out);
+        refine(cl, m, b, out);
+        return;
+    }
+    if off {
+        let top = a[2].max(b[2]).max(mz);
+        if a[2] < top {
+            out.push([a[0], a[1], top]);
+        }
+        if b[2] < top {
+            out.push([b[0], b[1], top]);
         }
     }
     out.push(b);

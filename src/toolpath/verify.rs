@@ -75,12 +75,19 @@ pub fn simulate_program(
     Ok((stock, log))
 }
 
-/// Compares the simulated stock with the target. `unreachable` marks the
-/// cells the program's cutters cannot reach; `mesh` is the piece in the
-/// work frame.
+/// Compares the simulated stock with the target: gouges against `target`,
+/// leftover against `leftover_target` (the target, or in a further setup
+/// its zone no deeper than its lowest face and +inf elsewhere, which that
+/// setup does not cut). `unreachable` marks the cells the program's
+/// cutters cannot reach; `mesh` is the piece in the work frame.
+// The simulated stock, the two surfaces it is measured against, the piece,
+// the unreachable cells and the limits of one comparison; a struct would
+// only rename them.
+#[allow(clippy::too_many_arguments)]
 pub fn compare(
     sim: &HeightGrid,
     target: &HeightGrid,
+    leftover_target: &HeightGrid,
     mesh: &Mesh,
     unreachable: &[bool],
     limit_mm: f64,
@@ -127,6 +134,7 @@ pub fn compare(
             if unreachable[k] {
                 continue;
             }
+            let t = leftover_target.z[k];
             let mut left = s - t;
             if left > limit_mm {
                 // The column of leftover from t up to s: its top and two

@@ -21,6 +21,6 @@ t0 = time.perf_counter()
 bdc.run()
 dt = time.perf_counter() - t0
 cl = bdc.getCLPoints()
-worst = max(abs(c.z - z) for c, (_, _, z) in zip(cl, pts))
-print(f"opencamlib {len(pts)} points in {dt:.4f} s: {len(pts) / dt:.0f} points/s; worst difference {worst:.2e} mm")
+worst, at = max((abs(c.z - z), (x, y, z, c.z)) for c, (x, y, z) in zip(cl, pts))
+print(f"opencamlib {len(pts)} points in {dt:.4f} s: {len(pts) / dt:.0f} points/s; worst difference {worst:.2e} mm at x {at[0]}, y {at[1]} (modgen {at[2]:.9f}, opencamlib {at[3]:.9f})")
 sys.exit(0 if worst < 1e-5 else 1)
