@@ -7,11 +7,11 @@
 
 use criterion::{black_box, criterion_group, criterion_main, BenchmarkId, Criterion};
 use modgen::gait::{
-    gait_steps, optimise_gait, GaitParams, Mechanism, OptimiseOptions, Step1Choice, StepModel,
+    gait_steps, optimise_gait, Bump, GaitParams, Mechanism, OptimiseOptions, Step1Choice, StepModel,
 };
 
 fn step_model(params: GaitParams, mechanism: Mechanism) -> StepModel {
-    let plan = gait_steps(params.link_count, params.gait_angle_rad)
+    let plan = gait_steps(params.link_count, params.gait_angle_rad, params.bump)
         .into_iter()
         .find(|p| p.mechanism == mechanism)
         .unwrap();
@@ -81,7 +81,7 @@ fn optimise_cycle(c: &mut Criterion) {
 
 /// Issue 7: the reference cycle (six links, closed step 1) optimised with
 /// and without the base-stability constraints, in the same run (target:
-/// with at most 1.5x without).
+/// with at most 1.5x without); also a stable cycle and the two-link tent.
 fn stability_constraints(c: &mut Criterion) {
     let mut group = c.benchmark_group("stability_constraints");
     group.sample_size(10);
@@ -109,6 +109,20 @@ fn stability_constraints(c: &mut Criterion) {
         };
         group.bench_function(BenchmarkId::new("links11_30deg", name), |b| {
             b.iter(|| optimise_gait(black_box(&stable), &[], Step1Choice::Closed, &opts).unwrap())
+        });
+    }
+    // The two-link tent on the reference's six links (six steps).
+    let tent = GaitParams {
+        bump: Bump::Tent,
+        ..GaitParams::reference()
+    };
+    for (name, base_stability) in [("without", false), ("with", true)] {
+        let opts = OptimiseOptions {
+            base_stability,
+            ..OptimiseOptions::default()
+        };
+        group.bench_function(BenchmarkId::new("tent_links6", name), |b| {
+            b.iter(|| optimise_gait(black_box(&tent), &[], Step1Choice::Closed, &opts).unwrap())
         });
     }
     group.finish();

@@ -12,7 +12,8 @@
 use crate::checks::{run_all, CheckError, CheckOptions, CheckReport};
 use crate::design::ResolvedDesign;
 use crate::gait::{
-    optimise_gait, GaitError, GaitParams, GaitResult, LinkParams, OptimiseOptions, Step1Choice,
+    optimise_gait, Bump, GaitError, GaitParams, GaitResult, LinkParams, OptimiseOptions,
+    Step1Choice,
 };
 use crate::geometry::{check_solid, GeometryError};
 use crate::mass::{mass_report, MassReport};
@@ -388,6 +389,8 @@ impl BuildOutput {
             mu: settings.mu,
             joint_range_rad: self.usable_range_deg(JointAxis::Pitch).to_radians(),
             samples: settings.samples,
+            // `modgen build` runs the reference three-link bump.
+            bump: Bump::Reference,
         }
     }
 

@@ -175,6 +175,16 @@ const TABLE: &[Row] = &[
     row(&["catalog", "show", "hs99"], 2, &["name: unknown catalog entry 'hs99'", "known: "]),
     // Gait parameters (flag names as the flags).
     row(&["gait", "--links", "4"], 2, &["links = 4", "an integer from 5 to 20"]),
+    // The bump: a length the model has (2 or 3 links), and enough links
+    // for it (b + 2), named with what is allowed.
+    row(&["gait", "--bump", "1"], 2, &["bump = 1", "2 (the two-link tent) or 3 (the reference three-link bump)"]),
+    row(&["gait", "--bump", "4"], 2, &["bump = 4", "2 (the two-link tent) or 3 (the reference three-link bump)"]),
+    row(&["gait", "--bump", "0", "--links", "3"], 2, &["bump = 0", "2 (the two-link tent) or 3"]),
+    row(&["gait", "--bump", "2", "--links", "3"], 2, &["links = 3", "an integer from 4 to 20 for bump = 2", "at least b + 2"]),
+    row(&["gait", "--bump", "3", "--links", "4"], 2, &["links = 4", "an integer from 5 to 20 for bump = 3"]),
+    row(&["gait", "--bump", "2", "--links", "21"], 2, &["links = 21", "an integer from 4 to 20 for bump = 2"]),
+    row(&["gait", "--bump", "2", "--joint-range", "90", "--steps", "7"], 2, &["steps = 7", "from 1 to 6"]),
+    row(&["gait", "--bump", "2"], 2, &["joint-range = 45°", "at or above the bump's peak joint angle (90°, for bump = 2)"]),
     row(&["gait", "--gait-angle", "90"], 2, &["gait-angle = 90", "strictly between 0 and 90"]),
     row(&["gait", "--mu", "-1"], 2, &["mu = -1", "a number from 0 to 10"]),
     row(&["gait", "--samples", "2"], 2, &["samples = 2", "an integer from 3 to 2001"]),
@@ -328,6 +338,7 @@ const TABLE: &[Row] = &[
     clap(&["build", "--modules", "-1"], &["'-1'", "--modules"]),
     clap(&["build", "--bogus"], &["'--bogus'"]),
     clap(&["gait", "--step1", "sideways"], &["'sideways'", "--step1", "open, closed, best"]),
+    clap(&["gait", "--bump", "tent"], &["'tent'", "--bump"]),
     clap(&["catalog", "frobnicate"], &["'frobnicate'"]),
     clap(&["frobnicate"], &["'frobnicate'"]),
     // Exit 1: an output that cannot be written names its path.

@@ -250,3 +250,54 @@ fn text_summary_is_printed_without_json() {
         "{text}"
     );
 }
+
+#[test]
+fn tent_gait_json_names_its_bump_and_round_trips_its_controls() {
+    // --bump 2 on six links: six steps (N − b + 2), the tent's mechanisms,
+    // the bump in the model block (the reference document has none), the
+    // same advance 2 l (1 − cos α) over a cycle of six steps.
+    // The tent's peak joint turns 2α = 90°: the range must allow it.
+    let tent = ["--bump", "2", "--joint-range", "90"];
+    let doc = json_of(&modgen(
+        &[&tent[..], &["--json", "--no-stability"]].concat(),
+    ));
+    assert_eq!(doc["model"]["bump_links"], 2);
+    let names: Vec<&str> = doc["steps"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| s["mechanism"].as_str().unwrap())
+        .collect();
+    assert_eq!(names, ["T1", "T2", "T3", "T3", "T2", "T1"]);
+    let reference = json_of(&modgen(&["--json", "--no-stability"]));
+    assert!(reference["model"].get("bump_links").is_none());
+    assert_eq!(doc["advance_m"], reference["advance_m"]);
+    assert_eq!(doc["cycle_time_s"], 6.0);
+    // The optimised controls, evaluated, give the same efforts.
+    let dir = scratch("tent_controls");
+    let path = dir.join("controls.json");
+    std::fs::write(&path, serde_json::to_vec(&doc).unwrap()).unwrap();
+    let controls = ["--json", "--controls", path.to_str().unwrap()];
+    let again = json_of(&modgen(&[&tent[..], &controls[..]].concat()));
+    for (a, b) in doc["steps"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .zip(again["steps"].as_array().unwrap())
+    {
+        let (ea, eb) = (
+            a["effort_n2m2s"].as_f64().unwrap(),
+            b["effort_n2m2s"].as_f64().unwrap(),
+        );
+        assert!(
+            (ea - eb).abs() <= 1e-12 * ea,
+            "step {}: {ea} vs {eb}",
+            a["step"]
+        );
+        // Closed chains: one passive joint at the tip, one more into T3's
+        // flat group.
+        let joints = a["global_joints"].as_array().unwrap().len();
+        let passive = 1 + usize::from(a["mechanism"] == "T3");
+        assert_eq!(a["driven_joints"], joints - passive, "step {}", a["step"]);
+    }
+}

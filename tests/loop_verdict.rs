@@ -106,7 +106,7 @@ fn the_gait_gets_exactly_the_computed_link_and_its_torques_follow_the_density() 
             link,
             ..stage.params
         };
-        let plans = gait_steps(p.link_count, p.gait_angle_rad);
+        let plans = gait_steps(p.link_count, p.gait_angle_rad, p.bump);
         stage
             .result
             .as_ref()

@@ -183,7 +183,7 @@ pub fn mass_feed(data: &[u8]) -> Reached {
     if let Err(e) = params.validate() {
         return assert_message("mass feed parameters", &e.to_string(), 1);
     }
-    let steps: Vec<StepControls> = gait_steps(params.link_count, params.gait_angle_rad)
+    let steps: Vec<StepControls> = gait_steps(params.link_count, params.gait_angle_rad, params.bump)
         .iter()
         .map(|plan| StepControls {
             step: plan.step,

@@ -7,7 +7,7 @@ use crate::export::{write_atomically, OutputFile};
 use crate::gait::bspline::CONTROL_COUNT;
 use crate::gait::gait_run::StepControls;
 use crate::gait::{
-    evaluate_gait, largest_stable_angle, optimise_gait, smallest_stable_links, GaitError,
+    evaluate_gait, largest_stable_angle, optimise_gait, smallest_stable_links, Bump, GaitError,
     GaitParams, GaitResult, LinkParams, OptimiseOptions, Step1Choice, StepOutcome,
 };
 use clap::{Args, ValueEnum};
@@ -43,9 +43,13 @@ pub struct GaitArgs {
     /// rear pitch axis) and, if present, joint_range_deg.pitch.
     #[arg(long, value_name = "FILE", conflicts_with_all = ["link_mass", "link_length", "link_inertia", "inertia", "link_com"])]
     pub mass_feed: Option<PathBuf>,
-    /// Number of links N (N − 1 steps).
+    /// Number of links N (N − b + 2 steps for a bump of b links).
     #[arg(long, value_name = "N", default_value_t = 6)]
     pub links: usize,
+    /// Links in the travelling bump: 3 (the reference bump: up-slope,
+    /// flat, down-slope) or 2 (a tent: up-slope, down-slope).
+    #[arg(long, value_name = "B", default_value_t = 3)]
+    pub bump: usize,
     /// Gait angle α, degrees.
     #[arg(
         long,
@@ -105,9 +109,9 @@ pub struct GaitArgs {
 /// `--step1` values.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum Step1Arg {
-    /// Lifted clear, three joints driven.
+    /// Lifted clear, all the bump's joints driven (three; two for the tent).
     Open,
-    /// Tip sliding, two joints driven.
+    /// Tip sliding, one joint fewer driven.
     Closed,
     /// Both, the cheaper kept.
     Best,
@@ -207,6 +211,8 @@ fn link_from_args(args: &GaitArgs) -> Result<(LinkParams, Option<f64>), CliError
 fn params_from_args(args: &GaitArgs) -> Result<GaitParams, CliError> {
     let (link, feed_range_deg) = link_from_args(args)?;
     let range_deg = args.joint_range.or(feed_range_deg).unwrap_or(45.0);
+    let bump =
+        Bump::from_links(args.bump).ok_or_else(|| input("bump", args.bump, Bump::ALLOWED))?;
     let params = GaitParams {
         link,
         link_count: args.links,
@@ -215,6 +221,7 @@ fn params_from_args(args: &GaitArgs) -> Result<GaitParams, CliError> {
         mu: args.mu,
         joint_range_rad: range_deg.to_radians(),
         samples: args.samples,
+        bump,
     };
     params.validate()?;
     Ok(params)
@@ -417,7 +424,7 @@ fn step_json(s: &StepOutcome) -> Value {
 
 fn to_json(g: &GaitResult) -> Value {
     let p = &g.params;
-    json!({
+    let mut doc = json!({
         "model": {
             "links": p.link_count,
             "link_mass_kg": p.link.mass_kg,
@@ -436,7 +443,12 @@ fn to_json(g: &GaitResult) -> Value {
         "cycle_time_s": g.cycle_time_s,
         "speed_m_s": g.speed_m_s,
         "feasible": g.feasible,
-    })
+    });
+    // The reference bump's documents keep their form; any other says so.
+    if !p.bump.is_reference() {
+        doc["model"]["bump_links"] = json!(p.bump.links());
+    }
+    doc
 }
 
 fn fmt_list(v: &[f64]) -> String {
@@ -458,8 +470,13 @@ fn print_summary(g: &GaitResult, search: Option<&StabilitySearch>) {
 }
 
 fn summary(g: &GaitResult) -> String {
+    let bump = if g.params.bump.is_reference() {
+        String::new()
+    } else {
+        format!(", {}-link bump", g.params.bump.links())
+    };
     let mut o = format!(
-        "gait: {} links, {} steps computed\n",
+        "gait: {} links{bump}, {} steps computed\n",
         g.params.link_count,
         g.steps.len()
     );

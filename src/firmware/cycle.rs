@@ -85,7 +85,7 @@ pub const SERVO_FRAME_S: f64 = 0.02;
 /// `tick_s` that divides the step time into whole ticks.
 pub fn cycle_trajectory(gait: &GaitResult, tick_s: f64) -> Result<CycleTrajectory, FirmwareError> {
     let params = gait.params;
-    let plans = gait_steps(params.link_count, params.gait_angle_rad);
+    let plans = gait_steps(params.link_count, params.gait_angle_rad, params.bump);
     let got: Vec<usize> = gait.steps.iter().map(|s| s.result.step).collect();
     if got != (1..=plans.len()).collect::<Vec<_>>() {
         return Err(FirmwareError::PartialCycle {

@@ -1,10 +1,11 @@
-//! The closed chains M1, M2 and M3: Newton and Euler for every moving link
-//! at one sample, as a linear system A(φ) x = b(φ, φ̇, φ̈) in the joint
-//! forces, the normal force and the driven torques (gait-model.md,
-//! "Dynamics"; 9×9, 12×12, 14×14).
+//! The closed chains M1, M2 and M3 (and the tent's T1, T2, T3): Newton and
+//! Euler for every moving link at one sample, as a linear system
+//! A(φ) x = b(φ, φ̇, φ̈) in the joint forces, the normal force and the driven
+//! torques (gait-model.md, "Dynamics"; 9×9, 12×12, 14×14; the tent's 6×6,
+//! 9×9, 11×11).
 //!
 //! Unknowns x: F_(i−1)i (x, y) for i = 1..=k' (k' = k, plus the joint into
-//! the flat group in M3), then F_R, then τ_1..τ_d. Passive joints carry zero
+//! the flat group in M3 and T3), then F_R, then τ_1..τ_d. Passive joints carry zero
 //! torque. For link i, with G_i the force it exerts on link i + 1 (for the
 //! last link of M1/M2 the ground contact enters as G_k = −(F_fr, F_R)):
 //!
@@ -12,7 +13,8 @@
 //!   τ_i − τ_(i+1) + (l/2) sin φ_i (F_(i−1)i,x + G_i,x)
 //!                 − (l/2) cos φ_i (F_(i−1)i,y + G_i,y) = I φ̈_i
 //!
-//! and in M3 the flat group of mass m_f: F_45 + (F_fr, F_R) = m_f (a_5 + g ŷ).
+//! and with a flat group of mass m_f (rows 3k, 3k + 1):
+//! F_k(k+1) + (F_fr, F_R) = m_f (a_(k+1) + g ŷ).
 //! Coulomb friction F_fr = −μ F_R sign(v_slide,x), sign(v) = 0 for
 //! |v| < 1e-12 m/s, keeps the system linear at each sample.
 //!
@@ -44,11 +46,11 @@ pub fn sliding_sign(v_m_s: f64) -> f64 {
 /// What the equations need beyond the kinematics.
 #[derive(Debug, Clone, Copy)]
 pub struct ClosedChain {
-    /// The mechanism (M1, M2 or M3).
+    /// The mechanism (closed: M1, M2, M3, T1, T2 or T3).
     pub mechanism: Mechanism,
     /// The moving links.
     pub link: LinkParams,
-    /// Mass of the flat sliding group (M3), kg.
+    /// Mass of the flat sliding group (M3, T3), kg.
     pub flat_mass_kg: f64,
     /// Coulomb coefficient μ.
     pub mu: f64,
@@ -57,7 +59,7 @@ pub struct ClosedChain {
 impl ClosedChain {
     /// Force pairs k' among the unknowns.
     pub fn force_pairs(&self) -> usize {
-        self.mechanism.rigid_links() + usize::from(self.mechanism == Mechanism::M3)
+        self.mechanism.rigid_links() + usize::from(self.mechanism.has_flat_group())
     }
     /// Index of F_(i−1)i,x (i 1-based).
     pub fn force_index(&self, i: usize) -> usize {
@@ -122,11 +124,11 @@ impl ClosedChain {
                 - (c * (f_in[1] + g_out[1])).scale(half)
                 - kin.alpha[i - 1].scale(inertia);
         }
-        if self.mechanism == Mechanism::M3 {
-            let f = force(5);
+        if self.mechanism.has_flat_group() {
+            let f = force(k + 1);
             let a = kin.joint_acc[k];
-            r[12] = f[0] + friction - a[0].scale(self.flat_mass_kg);
-            r[13] = f[1] + S::cst(normal - self.flat_mass_kg * GRAVITY_M_S2)
+            r[3 * k] = f[0] + friction - a[0].scale(self.flat_mass_kg);
+            r[3 * k + 1] = f[1] + S::cst(normal - self.flat_mass_kg * GRAVITY_M_S2)
                 - a[1].scale(self.flat_mass_kg);
         }
     }
@@ -174,10 +176,10 @@ impl ClosedChain {
                 sign_bar += -mu_n * w[row] + half * s * mu_n * wr;
             }
         }
-        if self.mechanism == Mechanism::M3 {
-            bar.joint_acc[k][0] -= self.flat_mass_kg * w[12];
-            bar.joint_acc[k][1] -= self.flat_mass_kg * w[13];
-            sign_bar -= mu_n * w[12];
+        if self.mechanism.has_flat_group() {
+            bar.joint_acc[k][0] -= self.flat_mass_kg * w[3 * k];
+            bar.joint_acc[k][1] -= self.flat_mass_kg * w[3 * k + 1];
+            sign_bar -= mu_n * w[3 * k];
         }
         sign_bar
     }
@@ -203,7 +205,7 @@ impl ClosedChain {
         // U of the force each link exerts outward (G_i) and receives (F_i).
         let mut ug = [[0.0; 2]; 5];
         let mut uf = [[0.0; 2]; 5];
-        if self.mechanism == Mechanism::M3 {
+        if self.mechanism.has_flat_group() {
             let a = kin.joint_acc[k];
             let mf = self.flat_mass_kg;
             ug[k - 1] = [mf * a[0], mf * (a[1] + GRAVITY_M_S2)];
@@ -235,10 +237,10 @@ impl ClosedChain {
             x[fi] = uf[i][0] + normal * vx;
             x[fi + 1] = uf[i][1] - normal;
         }
-        if self.mechanism == Mechanism::M3 {
-            let f5 = self.force_index(5);
-            x[f5] = ug[last][0] + normal * vx;
-            x[f5 + 1] = ug[last][1] - normal;
+        if self.mechanism.has_flat_group() {
+            let group = self.force_index(k + 1);
+            x[group] = ug[last][0] + normal * vx;
+            x[group + 1] = ug[last][1] - normal;
         }
         x[self.normal_index()] = normal;
         let mut tau = 0.0;
@@ -348,7 +350,7 @@ impl ClosedChain {
                 ufb[i + 1][1] += ugb[i][1];
             }
         }
-        if self.mechanism == Mechanism::M3 {
+        if self.mechanism.has_flat_group() {
             let mf = self.flat_mass_kg;
             bar.joint_acc[k][0] += mf * ugb[last][0];
             bar.joint_acc[k][1] += mf * ugb[last][1];
@@ -430,12 +432,12 @@ impl ClosedChain {
                 a[row + 2][self.torque_index(i + 1)] = -1.0;
             }
         }
-        if self.mechanism == Mechanism::M3 {
-            let f5 = self.force_index(5);
-            a[12][f5] = 1.0;
-            a[12][normal] = -mu_sign;
-            a[13][f5 + 1] = 1.0;
-            a[13][normal] = 1.0;
+        if self.mechanism.has_flat_group() {
+            let (group, row) = (self.force_index(kin.links + 1), 3 * kin.links);
+            a[row][group] = 1.0;
+            a[row][normal] = -mu_sign;
+            a[row + 1][group + 1] = 1.0;
+            a[row + 1][normal] = 1.0;
         }
         b
     }
@@ -460,10 +462,19 @@ mod tests {
     use super::*;
     use crate::gait::kinematics::kinematics;
 
+    const CLOSED: [Mechanism; 6] = [
+        Mechanism::M1,
+        Mechanism::M2,
+        Mechanism::M3,
+        Mechanism::T1,
+        Mechanism::T2,
+        Mechanism::T3,
+    ];
+
     #[test]
     fn structured_solve_matches_the_dense_factorisation() {
         let link = LinkParams::thin_rod(0.015, 0.14);
-        for mechanism in [Mechanism::M1, Mechanism::M2, Mechanism::M3] {
+        for mechanism in CLOSED {
             for sign in [-1.0, 0.0, 0.3, 1.0] {
                 let chain = ClosedChain {
                     mechanism,
@@ -496,7 +507,7 @@ mod tests {
     #[test]
     fn direct_assembly_matches_probing_the_residual() {
         let link = LinkParams::thin_rod(0.015, 0.14);
-        for mechanism in [Mechanism::M1, Mechanism::M2, Mechanism::M3] {
+        for mechanism in CLOSED {
             for sign in [-1.0, 0.0, 1.0] {
                 let chain = ClosedChain {
                     mechanism,

@@ -1,7 +1,7 @@
 //! The whole gait: every requested step optimised (or evaluated from given
 //! controls), step 1 as the closed M1, the open M1, or the cheaper of both;
 //! and the cycle totals (effort, advance Δx = 2 l (1 − cos α), speed
-//! v = Δx / ((N − 1) t_s)).
+//! v = Δx / ((N − b + 2) t_s), (N − 1) t_s for the reference bump).
 
 use super::bspline::CONTROL_COUNT;
 use super::error::GaitError;
@@ -55,7 +55,7 @@ pub struct GaitResult {
 }
 
 fn plans(params: &GaitParams, steps: &[usize]) -> Result<Vec<StepPlan>, GaitError> {
-    let all = gait_steps(params.link_count, params.gait_angle_rad);
+    let all = gait_steps(params.link_count, params.gait_angle_rad, params.bump);
     if steps.is_empty() {
         return Ok(all);
     }
@@ -105,8 +105,8 @@ pub fn optimise_gait(
     let variants: Vec<Vec<Mechanism>> = plans
         .iter()
         .map(|plan| match (plan.step == 1, step1) {
-            (true, Step1Choice::Open) => vec![Mechanism::M1Open],
-            (true, Step1Choice::Best) => vec![Mechanism::M1, Mechanism::M1Open],
+            (true, Step1Choice::Open) => vec![plan.mechanism.open_variant()],
+            (true, Step1Choice::Best) => vec![plan.mechanism, plan.mechanism.open_variant()],
             _ => vec![plan.mechanism],
         })
         .collect();
@@ -256,7 +256,7 @@ pub fn evaluate_gait(
     step1: Step1Choice,
 ) -> Result<GaitResult, GaitError> {
     params.validate()?;
-    let all = gait_steps(params.link_count, params.gait_angle_rad);
+    let all = gait_steps(params.link_count, params.gait_angle_rad, params.bump);
     let mut out = Vec::new();
     for (index, sc) in given.iter().enumerate() {
         let at = |s: &str| format!("steps[{index}]{s}");
@@ -266,21 +266,14 @@ pub fn evaluate_gait(
                 reason: format!("{} is not a step; allowed 1 to {}", sc.step, all.len()),
             });
         };
-        let mechanism = match (plan.step, sc.controls.len(), step1) {
-            (1, 2, Step1Choice::Closed | Step1Choice::Best) => Mechanism::M1,
-            (1, 3, Step1Choice::Open | Step1Choice::Best) => Mechanism::M1Open,
-            (1, n, choice) => {
-                let allowed = match choice {
-                    Step1Choice::Closed => "2 rows (closed M1)",
-                    Step1Choice::Open => "3 rows (open M1)",
-                    Step1Choice::Best => "2 rows (closed M1) or 3 rows (open M1)",
-                };
-                return Err(GaitError::Controls {
+        let mechanism = match (plan.step, sc.controls.len()) {
+            (1, n) => {
+                step1_variant(plan.mechanism, n, step1).map_err(|allowed| GaitError::Controls {
                     location: at(".controls"),
                     reason: format!("{n} rows; allowed {allowed}"),
-                });
+                })?
             }
-            (_, n, _) if n != plan.mechanism.driven_joints() => {
+            (_, n) if n != plan.mechanism.driven_joints() => {
                 return Err(GaitError::Controls {
                     location: at(".controls"),
                     reason: format!(
@@ -303,6 +296,24 @@ pub fn evaluate_gait(
         });
     }
     Ok(totals(*params, out))
+}
+
+/// Step 1's variant for `rows` control rows (the closed lift drives one
+/// joint fewer than the open one) under `step1`, or what is allowed.
+fn step1_variant(lift: Mechanism, rows: usize, step1: Step1Choice) -> Result<Mechanism, String> {
+    let open = lift.open_variant();
+    let closed_rows = lift.driven_joints();
+    let open_rows = open.driven_joints();
+    let count = |n: usize| format!("{n} row{}", if n == 1 { "" } else { "s" });
+    let closed_text = format!("{} (closed {})", count(closed_rows), lift.name());
+    let open_text = format!("{} (open {})", count(open_rows), lift.name());
+    match step1 {
+        Step1Choice::Closed | Step1Choice::Best if rows == closed_rows => Ok(lift),
+        Step1Choice::Open | Step1Choice::Best if rows == open_rows => Ok(open),
+        Step1Choice::Closed => Err(closed_text),
+        Step1Choice::Open => Err(open_text),
+        Step1Choice::Best => Err(format!("{closed_text} or {open_text}")),
+    }
 }
 
 fn check_ends(

@@ -9,7 +9,8 @@
 //! once and twice differentiated,
 //! φ̇_k = −Σ_{i<k} cos φ_i φ̇_i / cos φ_k and
 //! φ̈_k = (Σ_{i<k} (sin φ_i φ̇_i² − cos φ_i φ̈_i) + sin φ_k φ̇_k²) / cos φ_k.
-//! In M3 the flat group keeps θ_5 = −φ_4 and translates with joint 5.
+//! With a flat group (M3, T3) the group keeps θ_(k+1) = −φ_k and translates
+//! with joint k + 1.
 //!
 //! Units: m, rad, s. Generic over [`Real`] so the same code gives values and
 //! exact derivatives with respect to the free control points.
@@ -128,9 +129,9 @@ pub fn kinematics<S: Real>(
         th[j] = phi[j] - phi[j - 1];
         thd[j] = omega[j] - omega[j - 1];
     }
-    if mechanism == Mechanism::M3 {
-        th[4] = -phi[3];
-        thd[4] = -omega[3];
+    if mechanism.has_flat_group() {
+        th[k] = -phi[k - 1];
+        thd[k] = -omega[k - 1];
     }
     let mut kin = Kin {
         links: k,
@@ -249,8 +250,8 @@ pub fn kinematics_adjoint(
         bar.phi[j] += bar.theta[j];
         bar.phi[j - 1] -= bar.theta[j];
     }
-    if mechanism == Mechanism::M3 {
-        bar.phi[3] -= bar.theta[4];
+    if mechanism.has_flat_group() {
+        bar.phi[k - 1] -= bar.theta[k];
     }
     // The passive link of a closed chain.
     if mechanism.is_closed() {
@@ -303,7 +304,14 @@ mod tests {
         let th = [0.3, -0.5, 0.2];
         let thd = [0.7, -1.1, 0.4];
         let thdd = [2.0, 0.5, -3.0];
-        for mech in [Mechanism::M1, Mechanism::M2, Mechanism::M3] {
+        for mech in [
+            Mechanism::M1,
+            Mechanism::M2,
+            Mechanism::M3,
+            Mechanism::T1,
+            Mechanism::T2,
+            Mechanism::T3,
+        ] {
             let k = kinematics::<f64>(mech, 0.14, &th, &thd, &thdd).unwrap();
             let tip = k.links;
             assert!(k.joint_pos[tip][1].abs() < 1e-15);

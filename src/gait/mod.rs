@@ -57,7 +57,7 @@ pub use stability::{
     largest_stable_angle, smallest_stable_links, StabilityMargins, SMALLEST_ANGLE_RAD,
 };
 pub use step_model::{Friction, StepModel, StepResult};
-pub use steps::{gait_steps, Mechanism, StepPlan};
+pub use steps::{gait_steps, Bump, Mechanism, Role, StepPlan};
 
 use serde::Serialize;
 
@@ -110,9 +110,15 @@ pub struct GaitParams {
     pub joint_range_rad: f64,
     /// Samples per step M (M − 1 intervals).
     pub samples: usize,
+    /// The bump's length (the reference three-link bump or the two-link
+    /// tent). Serialised only when it is not the reference, so that
+    /// documents of the reference gait keep their form.
+    #[serde(rename = "bump_links", skip_serializing_if = "Bump::is_reference")]
+    pub bump: Bump,
 }
 
-/// Allowed link counts.
+/// Allowed link counts of the reference bump (the tent allows one fewer,
+/// [`GaitParams::link_count_range`]).
 pub const LINK_COUNT_RANGE: std::ops::RangeInclusive<usize> = 5..=20;
 /// Allowed samples per step.
 pub const SAMPLES_RANGE: std::ops::RangeInclusive<usize> = 3..=2001;
@@ -129,7 +135,13 @@ impl GaitParams {
             mu: 0.4,
             joint_range_rad: 45f64.to_radians(),
             samples: 21,
+            bump: Bump::Reference,
         }
+    }
+
+    /// Allowed link counts for this bump: from [`Bump::min_links`] to 20.
+    pub fn link_count_range(&self) -> std::ops::RangeInclusive<usize> {
+        self.bump.min_links()..=*LINK_COUNT_RANGE.end()
     }
 
     /// Checks every parameter; the error names the field, value and what is
@@ -163,11 +175,17 @@ impl GaitParams {
                 ),
             ));
         }
-        if !LINK_COUNT_RANGE.contains(&self.link_count) {
+        let links = self.link_count_range();
+        if !links.contains(&self.link_count) {
             return Err(GaitError::bad(
                 "links",
                 self.link_count,
-                "an integer from 5 to 20",
+                &format!(
+                    "an integer from {} to {} for bump = {} (a bump of b links needs at least b + 2)",
+                    links.start(),
+                    links.end(),
+                    self.bump.links()
+                ),
             ));
         }
         let alpha_deg = self.gait_angle_rad.to_degrees();
@@ -186,17 +204,21 @@ impl GaitParams {
             ));
         }
         let range_deg = self.joint_range_rad.to_degrees();
-        if !(range_deg.is_finite()
-            && self.joint_range_rad >= self.gait_angle_rad
-            && range_deg < 180.0)
-        {
+        let peak_rad = self.bump.peak_joint_rad(self.gait_angle_rad);
+        if !(range_deg.is_finite() && self.joint_range_rad >= peak_rad && range_deg < 180.0) {
+            let least = if self.bump.is_reference() {
+                format!("the gait angle ({})", fmt_deg(alpha_deg))
+            } else {
+                format!(
+                    "the bump's peak joint angle ({}, for bump = {})",
+                    fmt_deg(peak_rad.to_degrees()),
+                    self.bump.links()
+                )
+            };
             return Err(GaitError::bad(
                 "joint-range",
                 fmt_deg(range_deg),
-                &format!(
-                    "degrees at or above the gait angle ({}) and below 180",
-                    fmt_deg(alpha_deg)
-                ),
+                &format!("degrees at or above {least} and below 180"),
             ));
         }
         if !SAMPLES_RANGE.contains(&self.samples) {
@@ -209,17 +231,20 @@ impl GaitParams {
         Ok(())
     }
 
-    /// Advance per cycle Δx = 2 l (1 − cos α), m.
+    /// Advance per cycle Δx = 2 l (1 − cos α), m: the bump's two sloped
+    /// links (either bump) each shorten the body's footprint by
+    /// l (1 − cos α).
     pub fn advance_m(&self) -> f64 {
         2.0 * self.link.length_m * (1.0 - self.gait_angle_rad.cos())
     }
 
-    /// Cycle time (N − 1) t_s, s.
+    /// Cycle time: (N − b + 2) steps of t_s ((N − 1) t_s for the
+    /// reference bump), s.
     pub fn cycle_time_s(&self) -> f64 {
-        (self.link_count - 1) as f64 * self.step_time_s
+        self.bump.steps(self.link_count) as f64 * self.step_time_s
     }
 
-    /// Mean gait speed v = Δx / ((N − 1) t_s), m/s.
+    /// Mean gait speed v = Δx / ((N − b + 2) t_s), m/s.
     pub fn speed_m_s(&self) -> f64 {
         self.advance_m() / self.cycle_time_s()
     }

@@ -37,7 +37,7 @@ use super::gait_run::Step1Choice;
 use super::optimise::{optimise_step, OptimiseOptions};
 use super::step_model::StepModel;
 use super::steps::{gait_steps, Mechanism};
-use super::{GaitError, GaitParams, LinkParams, GRAVITY_M_S2, LINK_COUNT_RANGE};
+use super::{GaitError, GaitParams, LinkParams, GRAVITY_M_S2};
 use serde::Serialize;
 use std::collections::HashMap;
 
@@ -209,16 +209,17 @@ fn stable(
     known: &mut HashMap<StepKey, bool>,
 ) -> Result<bool, GaitError> {
     params.validate()?;
-    let mut plans = gait_steps(params.link_count, params.gait_angle_rad);
+    let mut plans = gait_steps(params.link_count, params.gait_angle_rad, params.bump);
     plans.sort_by_key(|p| (p.base_links as isize - p.flat_links as isize, p.step));
     for plan in plans {
-        let variants: &[Mechanism] = match (plan.step, step1) {
-            (1, Step1Choice::Open) => &[Mechanism::M1Open],
-            (1, Step1Choice::Best) => &[Mechanism::M1, Mechanism::M1Open],
-            _ => std::slice::from_ref(&plan.mechanism),
+        let lift = plan.mechanism;
+        let variants = match (plan.step, step1) {
+            (1, Step1Choice::Open) => vec![lift.open_variant()],
+            (1, Step1Choice::Best) => vec![lift, lift.open_variant()],
+            _ => vec![lift],
         };
         let mut ok = false;
-        for &mechanism in variants {
+        for mechanism in variants {
             let key = (mechanism, plan.mirrored, plan.base_links, plan.flat_links);
             let feasible = match known.get(&key) {
                 Some(&f) => f,
@@ -242,11 +243,12 @@ fn stable(
     Ok(true)
 }
 
-/// The smallest number of links (modules), from 5 to 20, for which the
-/// optimiser finds a gait at `params`' link, angle and friction that meets
-/// every constraint, base stability included (`opts.base_stability` is
-/// forced on); `None` if no count up to 20 does. Every count is tried from
-/// 5 upwards (no monotonicity assumed); step problems shared between
+/// The smallest number of links (modules), from the bump's fewest (5 for
+/// the reference bump, 4 for the tent) to 20, for which the optimiser finds
+/// a gait at `params`' link, angle, friction and bump that meets every
+/// constraint, base stability included (`opts.base_stability` is forced
+/// on); `None` if no count up to 20 does. Every count is tried from the
+/// fewest upwards (no monotonicity assumed); step problems shared between
 /// counts are solved once.
 pub fn smallest_stable_links(
     params: &GaitParams,
@@ -259,7 +261,7 @@ pub fn smallest_stable_links(
         ..*opts
     };
     let mut known = HashMap::new();
-    for links in LINK_COUNT_RANGE {
+    for links in params.link_count_range() {
         let p = GaitParams {
             link_count: links,
             ..*params
@@ -271,7 +273,9 @@ pub fn smallest_stable_links(
     Ok(None)
 }
 
-/// The largest gait angle (rad) up to the joint range (and below 90°) for
+/// The largest gait angle (rad) up to what the joint range allows (the
+/// range for the reference bump, half of it for the tent, whose peak joint
+/// turns 2α; and below 90°) for
 /// which the optimiser finds a gait on `params.link_count` links that meets
 /// every constraint, base stability included, to [`ANGLE_RESOLUTION_RAD`]
 /// by bisection between [`SMALLEST_ANGLE_RAD`] and the range; `None` if
@@ -299,7 +303,8 @@ pub fn largest_stable_angle(
             &mut HashMap::new(),
         )
     };
-    let mut hi = params.joint_range_rad.min(89.75f64.to_radians());
+    let widest = params.bump.largest_angle_rad(params.joint_range_rad);
+    let mut hi = widest.min(89.75f64.to_radians());
     if at(hi)? {
         return Ok(Some(hi));
     }

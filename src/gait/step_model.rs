@@ -222,9 +222,9 @@ impl StepModel {
         LyingGroup::base(&self.params.link, self.plan.base_links, self.plan.mirrored)
     }
 
-    /// M3's flat group (`None` for the other mechanisms).
+    /// The flat group of M3 or T3 (`None` for the other mechanisms).
     pub fn flat_group(&self) -> Option<LyingGroup> {
-        (self.plan.mechanism == Mechanism::M3).then(|| {
+        self.plan.mechanism.has_flat_group().then(|| {
             LyingGroup::flat_group(&self.params.link, self.plan.flat_links, self.plan.mirrored)
         })
     }
@@ -493,13 +493,13 @@ impl StepModel {
             } else {
                 let (th, thd, thdd) = self.driven_state(m, p);
                 let (mut phi, mut omega, mut alpha) = (th, thd, thdd);
-                for j in 1..3 {
+                for j in 1..d {
                     phi[j] = phi[j - 1] + th[j];
                     omega[j] = omega[j - 1] + thd[j];
                     alpha[j] = alpha[j - 1] + thdd[j];
                 }
-                let (t, f) = open_chain(&self.params.link, &phi, &omega, &alpha);
-                for j in 0..3 {
+                let (t, f) = open_chain(&self.params.link, &phi[..d], &omega[..d], &alpha[..d]);
+                for j in 0..d {
                     fw.torque_nm[j].push(t[j].v);
                 }
                 fw.open_torque.push([t[0], t[1], t[2]]);

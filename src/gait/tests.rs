@@ -306,6 +306,65 @@ fn static_closed_chains_give_the_hand_calculated_torques() {
     );
 }
 
+#[test]
+fn static_tent_chains_give_the_hand_calculated_torques() {
+    // Moments about each driven joint of the weights outward of it against
+    // F_R at the tip (friction off at rest), uniform links.
+    let link = reference_link();
+    let (mg, mgl) = (
+        link.mass_kg * GRAVITY_M_S2,
+        link.mass_kg * GRAVITY_M_S2 * link.length_m,
+    );
+    let solve = |mechanism: Mechanism, th: &[f64]| {
+        let chain = ClosedChain {
+            mechanism,
+            link,
+            flat_mass_kg: link.mass_kg,
+            mu: 0.4,
+        };
+        let z = vec![0.0; th.len()];
+        let kin = kinematics::<f64>(mechanism, link.length_m, th, &z, &z).unwrap();
+        let (_, x) = chain.solve(&kin, 0.0).unwrap();
+        let taus: Vec<f64> = (1..=mechanism.driven_joints())
+            .map(|j| x[chain.torque_index(j)])
+            .collect();
+        (taus, x[chain.normal_index()])
+    };
+    let close = |a: f64, b: f64| (a - b).abs() < 1e-12;
+    // T1 flat: F_R = mg/2, τ1 = mg (l/2 + 3l/2) − F_R 2l = mgl.
+    let (t, fr) = solve(Mechanism::T1, &[0.0]);
+    assert!(close(fr, mg / 2.0) && close(t[0], mgl), "{t:?} {fr}");
+    // T1 as the tent, φ = (α, −α): link 2 about the peak gives F_R = mg/2;
+    // τ1 = mg (l/2 + 3l/2) cos α − F_R 2 l cos α = mgl cos α.
+    let a = 40f64.to_radians();
+    let (t, fr) = solve(Mechanism::T1, &[a]);
+    assert!(
+        close(fr, mg / 2.0) && close(t[0], mgl * a.cos()),
+        "{t:?} {fr}"
+    );
+    // T2 flat (the flat M1): τ2 = mgl, τ1 = 3 mgl.
+    let (t, fr) = solve(Mechanism::T2, &[0.0; 2]);
+    assert!(
+        close(fr, mg / 2.0) && close(t[0], 3.0 * mgl) && close(t[1], mgl),
+        "{t:?} {fr}"
+    );
+    // T2 at its start, the tent on links 2, 3 (φ = 0, α, −α): F_R = mg/2,
+    // τ2 = mgl cos α (T1's), τ1 = mg (l/2 + l + l + 2 l cos α)
+    // − F_R (l + 2 l cos α) = 2 mgl + mgl cos α.
+    let (t, fr) = solve(Mechanism::T2, &[0.0, a]);
+    assert!(
+        close(fr, mg / 2.0) && close(t[0], mgl * (2.0 + a.cos())) && close(t[1], mgl * a.cos()),
+        "{t:?} {fr}"
+    );
+    // T3 flat: the flat group carries its own weight plus half of link 3;
+    // the torques are T2's.
+    let (t, fr) = solve(Mechanism::T3, &[0.0; 2]);
+    assert!(
+        close(fr, mg + mg / 2.0) && close(t[0], 3.0 * mgl) && close(t[1], mgl),
+        "{t:?} {fr}"
+    );
+}
+
 fn reversed_rows(rows: &[[f64; 7]]) -> Vec<[f64; 7]> {
     rows.iter()
         .map(|r| {
@@ -322,7 +381,7 @@ fn reversed_rows(rows: &[[f64; 7]]) -> Vec<[f64; 7]> {
 fn mirror_difference(mu: f64, twin: usize, mirrored: usize, seed: u64) -> (f64, f64) {
     let mut params = GaitParams::reference();
     params.mu = mu;
-    let steps = gait_steps(6, params.gait_angle_rad);
+    let steps = gait_steps(6, params.gait_angle_rad, params.bump);
     let a = StepModel::new(steps[twin - 1].clone(), params);
     let b = StepModel::new(steps[mirrored - 1].clone(), params);
     let mut rng = Rng(seed);
@@ -419,12 +478,31 @@ fn relative_error(g: &[f64], fd: &[f64]) -> f64 {
         / scale
 }
 
+/// Every (bump, link count) from the bump's fewest links to `most`.
+fn bumps_and_link_counts(most: usize) -> Vec<(Bump, usize)> {
+    [Bump::Reference, Bump::Tent]
+        .into_iter()
+        .flat_map(|b| (b.min_links()..=most).map(move |n| (b, n)))
+        .collect()
+}
+
+/// The reference parameters with the two-link tent, its joint range the
+/// tent's peak joint angle 2α (as the reference's is its α).
+fn tent_reference() -> GaitParams {
+    let r = GaitParams::reference();
+    GaitParams {
+        bump: Bump::Tent,
+        joint_range_rad: Bump::Tent.peak_joint_rad(r.gait_angle_rad),
+        ..r
+    }
+}
+
 fn all_models(params: GaitParams) -> Vec<StepModel> {
     let mut models = Vec::new();
-    for plan in gait_steps(params.link_count, params.gait_angle_rad) {
+    for plan in gait_steps(params.link_count, params.gait_angle_rad, params.bump) {
         if plan.step == 1 {
             models.push(StepModel::new(
-                plan.with_mechanism(Mechanism::M1Open),
+                plan.with_mechanism(plan.mechanism.open_variant()),
                 params,
             ));
         }
@@ -437,10 +515,12 @@ fn all_models(params: GaitParams) -> Vec<StepModel> {
 fn effort_gradient_matches_central_differences_for_every_step_and_n() {
     let mut rng = Rng(99);
     let h = 1e-6;
-    for n in 5..=8 {
+    for (bump, n) in bumps_and_link_counts(8) {
         let mut params = GaitParams::reference();
         params.link_count = n;
-        params.joint_range_rad = 60f64.to_radians();
+        params.bump = bump;
+        // 15° beyond the bump's peak joint angle.
+        params.joint_range_rad = bump.peak_joint_rad(params.gait_angle_rad) + 15f64.to_radians();
         for model in all_models(params) {
             for p in random_points(&model, &mut rng, 3, h) {
                 let (_, g) = model.effort_and_gradient(&p).unwrap();
@@ -448,7 +528,7 @@ fn effort_gradient_matches_central_differences_for_every_step_and_n() {
                 let e = relative_error(&g, &fd);
                 assert!(
                     e < 1e-6,
-                    "N {n} step {} {:?}: relative error {e:e}",
+                    "{bump:?} N {n} step {} {:?}: relative error {e:e}",
                     model.plan.step,
                     model.plan.mechanism
                 );
@@ -463,7 +543,8 @@ fn constraint_gradients_match_central_differences() {
     // normal force (through the adjoint solve).
     let mut rng = Rng(5);
     let h = 1e-6;
-    for model in all_models(GaitParams::reference()) {
+    let models = [GaitParams::reference(), tent_reference()].map(all_models);
+    for model in models.concat() {
         for p in random_points(&model, &mut rng, 2, h) {
             let fw = model.forward(&p).unwrap();
             // The stability margins are among the weighted constraints.
@@ -552,8 +633,11 @@ fn optimiser_lowers_every_reference_step_from_a_feasible_straight_start() {
 #[test]
 fn optimiser_searches_a_feasible_start_from_an_infeasible_guess() {
     let params = GaitParams::reference();
-    let model = StepModel::new(gait_steps(6, params.gait_angle_rad)[0].clone(), params)
-        .with_stability(false);
+    let model = StepModel::new(
+        gait_steps(6, params.gait_angle_rad, params.bump)[0].clone(),
+        params,
+    )
+    .with_stability(false);
     // Joint 1 dips below the level: joint 2 underground at mid-step.
     let guess = vec![-0.2, -0.2, -0.1, 0.2, 0.2, 0.0];
     let r = model.evaluate(&guess);
@@ -772,7 +856,8 @@ fn smoothed_friction_gradient_matches_central_differences() {
     // The optimiser's homotopy stages differentiate through tanh(v/ε).
     let mut rng = Rng(123);
     let h = 1e-6;
-    for model in all_models(GaitParams::reference()) {
+    let models = [GaitParams::reference(), tent_reference()].map(all_models);
+    for model in models.concat() {
         let model = model.with_friction(Friction::Smoothed(1e-2));
         for p in random_points(&model, &mut rng, 2, h) {
             let (_, g) = model.effort_and_gradient(&p).unwrap();
@@ -812,6 +897,18 @@ fn at_rest(
     mirrored: bool,
     link: LinkParams,
 ) -> StepResult {
+    straight_step(mechanism, (rest, rest), base_links, mirrored, link)
+}
+
+/// A step from `ends.0` to `ends.1` (local joint angles) along the
+/// straight-line controls, on a base of `base_links`, evaluated.
+fn straight_step(
+    mechanism: Mechanism,
+    ends: (&[f64], &[f64]),
+    base_links: usize,
+    mirrored: bool,
+    link: LinkParams,
+) -> StepResult {
     let params = GaitParams {
         link,
         ..GaitParams::reference()
@@ -821,14 +918,100 @@ fn at_rest(
         mechanism,
         mirrored,
         global_joints: (1..=mechanism.joints()).collect(),
-        start_rad: rest.to_vec(),
-        end_rad: rest.to_vec(),
+        start_rad: ends.0.to_vec(),
+        end_rad: ends.1.to_vec(),
         base_links,
         flat_links: 0,
     };
     let model = StepModel::new(plan, params);
     let p = model.straight_line();
     model.evaluate(&p)
+}
+
+#[test]
+fn stability_margins_match_hand_statics_of_a_tent_at_rest() {
+    // The tent at the end of its lift, φ = (α, −α), at rest: F_R = mg/2,
+    // F_01 = (0, 3mg/2), τ_1 = mgl cos α (the static test above). A base
+    // of n uniform links holds W c = n² mgl / 2 about the base joint, and
+    // W (L − c) + L F_y = n² mgl / 2 + 3 n mgl / 2 about its far end; it
+    // slides at μ (n mg + 3 mg / 2).
+    let link = reference_link();
+    let (mg, mgl) = (
+        link.mass_kg * GRAVITY_M_S2,
+        link.mass_kg * GRAVITY_M_S2 * link.length_m,
+    );
+    let a = 45f64.to_radians();
+    let tau1 = mgl * a.cos();
+    let close = |x: f64, y: f64| (x - y).abs() < 1e-12;
+    for n in 1..=2 {
+        let r = at_rest(Mechanism::T1, &[a, -2.0 * a], n, false, link);
+        let m = r.stability.as_ref().unwrap();
+        let nf = n as f64;
+        for k in 0..r.time_s.len() {
+            let near = tau1 + nf * nf * mgl / 2.0 + 1.5 * nf * mgl;
+            assert!(
+                close(m.tip_far_end_nm[k], nf * nf * mgl / 2.0 - tau1),
+                "n {n}"
+            );
+            assert!(close(m.tip_near_end_nm[k], near), "n {n}");
+            assert!(close(m.slide_n[k], 0.4 * (nf * mg + 1.5 * mg)), "n {n}");
+            assert!(close(r.normal_force_n[k], mg / 2.0), "n {n}");
+        }
+        // One link tips (0.5 mgl against 0.71 mgl), two hold (2 mgl, also
+        // with the 10 % reserve).
+        let tips = r
+            .violations
+            .iter()
+            .any(|v| v.constraint == ConstraintKind::BaseTipFarEnd);
+        assert_eq!(tips, n < 2, "n {n}: {:?}", r.violations);
+    }
+}
+
+#[test]
+fn sliding_tent_margins_match_quasi_static_hand_statics() {
+    // The tent lifted by a hair (δ = 1e-9 rad over 1 s: accelerations and
+    // the pose change are negligible) is quasi-static but sliding, so the
+    // tip's friction is on: F_fr = s μ F_R with s = +1 while the tip moves
+    // toward the base (rising tent), −1 away. Link 2 about the peak:
+    // F_R l (cos α + s μ sin α) = mg (l/2) cos α, so
+    // F_R = mg cos α / (2 (cos α + s μ sin α)); the whole tent:
+    // F_01 = (−F_fr, 2 mg − F_R), τ_1 = 2 mgl cos α − 2 l cos α F_R; the
+    // base of n links slides at μ (n mg + F_01,y) against |F_fr|.
+    let link = reference_link();
+    let (mg, l, mu) = (link.mass_kg * GRAVITY_M_S2, link.length_m, 0.4);
+    let a = 45f64.to_radians();
+    let (c, sn) = (a.cos(), a.sin());
+    for (delta, s) in [(1e-9, 1.0), (-1e-9, -1.0)] {
+        let end = [a + delta, -2.0 * (a + delta)];
+        for n in 1..=2 {
+            let r = straight_step(Mechanism::T1, (&[a, -2.0 * a], &end), n, false, link);
+            let m = r.stability.as_ref().unwrap();
+            let normal = mg * c / (2.0 * (c + s * mu * sn));
+            let friction = s * mu * normal;
+            let (fy, tau1) = (2.0 * mg - normal, 2.0 * mg * l * c - 2.0 * l * c * normal);
+            let nf = n as f64;
+            let w = nf * mg;
+            let sliding: Vec<usize> = (0..r.time_s.len())
+                .filter(|&k| r.friction_n[k] != 0.0)
+                .collect();
+            assert!(sliding.len() >= r.time_s.len() - 2, "{delta} n {n}");
+            // The pose is off by ~δ: forces by ~mg δ ≈ 1.5e-10 N.
+            let close = |x: f64, y: f64| (x - y).abs() < 1e-9;
+            for k in sliding {
+                assert!(close(r.friction_n[k], friction), "{delta} n {n} k {k}");
+                assert!(
+                    close(m.slide_n[k], mu * (w + fy) - friction.abs()),
+                    "{delta} n {n}"
+                );
+                assert!(
+                    close(m.tip_far_end_nm[k], w * nf * l / 2.0 - tau1),
+                    "{delta} n {n}"
+                );
+                let near = tau1 + w * nf * l / 2.0 + nf * l * fy;
+                assert!(close(m.tip_near_end_nm[k], near), "{delta} n {n}");
+            }
+        }
+    }
 }
 
 #[test]

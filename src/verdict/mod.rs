@@ -135,7 +135,7 @@ impl Verdict {
 /// evaluated: what the optimiser started from.
 pub fn straight_line_gait(gait: &GaitResult) -> GaitResult {
     let p = gait.params;
-    let plans = gait_steps(p.link_count, p.gait_angle_rad);
+    let plans = gait_steps(p.link_count, p.gait_angle_rad, p.bump);
     let steps: Vec<StepOutcome> = gait
         .steps
         .iter()
