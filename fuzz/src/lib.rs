@@ -183,18 +183,19 @@ pub fn mass_feed(data: &[u8]) -> Reached {
     if let Err(e) = params.validate() {
         return assert_message("mass feed parameters", &e.to_string(), 1);
     }
-    let steps: Vec<StepControls> = gait_steps(params.link_count, params.gait_angle_rad, params.bump)
-        .iter()
-        .map(|plan| StepControls {
-            step: plan.step,
-            controls: (0..plan.mechanism.driven_joints())
-                .map(|j| {
-                    let (a, b) = (plan.start_rad[j], plan.end_rad[j]);
-                    controls(a, &straight_line(a, b), b)
-                })
-                .collect(),
-        })
-        .collect();
+    let steps: Vec<StepControls> =
+        gait_steps(params.link_count, params.gait_angle_rad, params.bump)
+            .iter()
+            .map(|plan| StepControls {
+                step: plan.step,
+                controls: (0..plan.mechanism.driven_joints())
+                    .map(|j| {
+                        let (a, b) = (plan.start_rad[j], plan.end_rad[j]);
+                        controls(a, &straight_line(a, b), b)
+                    })
+                    .collect(),
+            })
+            .collect();
     match evaluate_gait(&params, &steps, Step1Choice::Closed) {
         Err(e) => assert_message("mass feed gait", &e.to_string(), 2),
         Ok(_) => Reached::Accepted,
