@@ -153,3 +153,72 @@ fn a_gait_the_model_calls_stable_keeps_its_base_down_and_walks() {
     let ratio = f(&sim["advance_ratio"]);
     assert!((ratio - 1.0).abs() < 0.15, "advance ratio {ratio}");
 }
+
+/// The two-link tent (`--bump 2`) at 30° with a 60° joint range (its peak
+/// joint turns 2α = 60°).
+const TENT: [&str; 6] = ["--bump", "2", "--gait-angle", "30", "--joint-range", "60"];
+
+#[test]
+fn a_tent_gait_the_model_calls_stable_keeps_its_base_down_and_walks() {
+    // Eight links: the smallest count the search finds stable at 30°.
+    let args = [&TENT[..], &["--links", "8"]].concat();
+    let dir = gait("tent_stable", &args);
+    let doc: Value =
+        serde_json::from_slice(&std::fs::read(dir.join("gait.json")).unwrap()).unwrap();
+    assert_eq!(doc["feasible"], true, "the model calls it stable");
+    assert_eq!(doc["model"]["bump_links"], 2);
+    let sim = simulate(&dir, &[]);
+    let l = 0.14;
+    assert!(
+        f(&sim["max_base_lift_m"]) < 0.06 * l,
+        "max base lift {}",
+        sim["max_base_lift_m"]
+    );
+    // Measured 1.12 of 2 l (1 − cos α), the creep of the stable reference
+    // gait above; the same 15 % band.
+    let ratio = f(&sim["advance_ratio"]);
+    assert!((ratio - 1.0).abs() < 0.15, "advance ratio {ratio}");
+}
+
+#[test]
+fn a_tent_on_six_links_tips_its_base_in_the_steps_the_model_flags() {
+    // The reference model's optimum (no stability constraints): the middle
+    // steps stand on two links. Every step the model calls stable keeps
+    // its base within 1 % of l of the floor in the simulation (measured
+    // under 0.5 mm), and the base lifts by a tenth of l or more in a step
+    // the model flags for tipping (measured 10 cm in step 4).
+    let dir = gait("tent_tips", &[&TENT[..], &["--no-stability"]].concat());
+    let doc: Value =
+        serde_json::from_slice(&std::fs::read(dir.join("gait.json")).unwrap()).unwrap();
+    let sim = simulate(&dir, &[]);
+    let l = 0.14;
+    let mut flagged_lift = 0.0f64;
+    for (model, simulated) in doc["steps"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .zip(sim["steps"].as_array().unwrap())
+    {
+        let lift = f(&simulated["base_lift_m"]);
+        let tips = model["violations"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .any(|v| v["constraint"] == "base_tip_far_end");
+        if model["feasible"] == true {
+            assert!(lift < 0.01 * l, "step {}: lift {lift} m", model["step"]);
+        }
+        if tips {
+            flagged_lift = flagged_lift.max(lift);
+        }
+    }
+    assert!(
+        flagged_lift > 0.1 * l,
+        "largest flagged lift {flagged_lift}"
+    );
+    // Welded, the same trajectories make the model's advance (measured
+    // within 0.2 %).
+    let welded = simulate(&dir, &["--weld-base"]);
+    let ratio = f(&welded["advance_ratio"]);
+    assert!((ratio - 1.0).abs() < 0.02, "welded advance ratio {ratio}");
+}
