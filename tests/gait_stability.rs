@@ -175,3 +175,45 @@ fn controls_written_with_four_decimals_are_accepted_and_snapped() {
     assert_bad_input(&out, "controls");
     assert!(String::from_utf8_lossy(&out.stderr).contains("steps[0].controls[0][5]"));
 }
+
+#[test]
+fn the_search_answers_for_the_requested_bump() {
+    // The tent at 30° (peak joint 60°, the range): the search's smallest
+    // stable count is below the reference bump's, walks when optimised,
+    // and its largest stable angle is within what the range allows the
+    // tent (half of it).
+    let tent = [
+        "--json",
+        "--bump",
+        "2",
+        "--gait-angle",
+        "30",
+        "--joint-range",
+        "60",
+    ];
+    let doc = json_of(&modgen(&tent));
+    assert_eq!(doc["model"]["bump_links"], 2);
+    let n = doc["stability_search"]["smallest_stable_links"]
+        .as_u64()
+        .expect("a stable tent count");
+    let reference = json_of(&modgen(
+        &tent[..1]
+            .iter()
+            .chain(&tent[3..])
+            .copied()
+            .collect::<Vec<_>>(),
+    ));
+    assert!(reference["model"].get("bump_links").is_none());
+    let n_reference = reference["stability_search"]["smallest_stable_links"]
+        .as_u64()
+        .expect("a stable reference count");
+    assert!(n < n_reference, "tent {n}, reference {n_reference}");
+    let ns = n.to_string();
+    let args = [&tent[..], &["--links", &ns]].concat();
+    let on_n = json_of(&modgen(&args));
+    assert_eq!(on_n["feasible"], true);
+    let alpha = on_n["stability_search"]["largest_stable_angle_deg"]
+        .as_f64()
+        .expect("a stable tent angle");
+    assert!((29.99..=30.0 + 1e-9).contains(&alpha), "{alpha}");
+}

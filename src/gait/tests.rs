@@ -1203,3 +1203,47 @@ fn the_searches_find_the_boundary_of_stability() {
         None
     );
 }
+
+#[test]
+fn the_searches_find_the_tents_boundary_of_stability() {
+    // At the requested bump: the tent's smallest stable count is stable and
+    // one fewer is not; the largest stable angle on it holds and a little
+    // more does not; the tent needs fewer links than the reference bump.
+    let opts = OptimiseOptions::default();
+    let tent = GaitParams {
+        bump: Bump::Tent,
+        gait_angle_rad: 30f64.to_radians(),
+        joint_range_rad: 90f64.to_radians(),
+        ..GaitParams::reference()
+    };
+    let feasible = |p: GaitParams| {
+        optimise_gait(&p, &[], Step1Choice::Closed, &opts)
+            .unwrap()
+            .feasible
+    };
+    let n = smallest_stable_links(&tent, Step1Choice::Closed, &opts)
+        .unwrap()
+        .expect("a stable tent count at 30°");
+    let with = |link_count: usize| GaitParams { link_count, ..tent };
+    assert!(feasible(with(n)), "N {n}");
+    assert!(!feasible(with(n - 1)), "N {}", n - 1);
+    let reference = GaitParams {
+        bump: Bump::Reference,
+        ..tent
+    };
+    let n_reference = smallest_stable_links(&reference, Step1Choice::Closed, &opts)
+        .unwrap()
+        .expect("a stable reference count at 30°");
+    assert!(n < n_reference, "tent {n}, reference {n_reference}");
+    let alpha = largest_stable_angle(&with(n), Step1Choice::Closed, &opts)
+        .unwrap()
+        .expect("a stable tent angle");
+    let at = |gait_angle_rad: f64| GaitParams {
+        gait_angle_rad,
+        ..with(n)
+    };
+    assert!(feasible(at(alpha)), "{}", alpha.to_degrees());
+    assert!(!feasible(at(alpha + 2.0 * stability::ANGLE_RESOLUTION_RAD)));
+    // The search stays within what the range allows the tent: 2α ≤ 90°.
+    assert!(alpha <= 45f64.to_radians(), "{}", alpha.to_degrees());
+}
