@@ -111,10 +111,13 @@ fn stability_constraints(c: &mut Criterion) {
             b.iter(|| optimise_gait(black_box(&stable), &[], Step1Choice::Closed, &opts).unwrap())
         });
     }
-    // The two-link tent on the reference's six links (six steps).
+    // The two-link tent on the reference's six links (six steps), its
+    // joint range its peak joint angle 2α (as the reference's is α).
+    let reference = GaitParams::reference();
     let tent = GaitParams {
         bump: Bump::Tent,
-        ..GaitParams::reference()
+        joint_range_rad: Bump::Tent.peak_joint_rad(reference.gait_angle_rad),
+        ..reference
     };
     for (name, base_stability) in [("without", false), ("with", true)] {
         let opts = OptimiseOptions {
