@@ -10,10 +10,10 @@
 //! | file | computes |
 //! |---|---|
 //! | [`bspline`] | clamped cubic B-spline trajectories and their basis derivatives |
-//! | [`steps`] | the N − 1 steps of an N-link gait: mechanisms, joint maps, boundary angles |
+//! | [`steps`] | the N − b + 2 steps of an N-link gait with a bump of b links (3, the reference; 2, the tent): mechanisms, joint maps, boundary angles |
 //! | [`kinematics`] | link angles, passive joints, joint and centroid motion |
 //! | [`newton_euler`] | open-chain torques by recursive Newton–Euler |
-//! | [`closed_chain`] | the M1/M2/M3 per-sample linear systems |
+//! | [`closed_chain`] | the M1/M2/M3 (and tent T1/T2/T3) per-sample linear systems |
 //! | [`effort`] | the spec's discrete effort and its torque derivative |
 //! | [`step_model`] | one step as a function of its control points |
 //! | [`gradient`] | the exact gradient through the linear solves |
@@ -98,7 +98,7 @@ impl LinkParams {
 pub struct GaitParams {
     /// Every link (all identical).
     pub link: LinkParams,
-    /// Number of links N (N − 1 steps).
+    /// Number of links N (N − b + 2 steps; N − 1 for the reference bump).
     pub link_count: usize,
     /// Gait angle α, rad.
     pub gait_angle_rad: f64,

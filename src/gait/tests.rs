@@ -843,12 +843,32 @@ fn bad_parameters_are_rejected_with_the_field_named() {
         (GaitParams { link_count: 4, ..r }, "links"),
         (GaitParams { samples: 2, ..r }, "samples"),
         (GaitParams { mu: f64::NAN, ..r }, "mu"),
+        // The tent: from 4 links, and a range for its 2α peak joint.
+        (
+            GaitParams {
+                link_count: 3,
+                ..tent_reference()
+            },
+            "links",
+        ),
+        (
+            GaitParams {
+                bump: Bump::Tent,
+                ..r
+            },
+            "joint-range",
+        ),
     ];
     for (p, field) in cases {
         let e = p.validate().unwrap_err().to_string();
         assert!(e.starts_with(field), "{e}");
     }
     assert!(r.validate().is_ok());
+    let four_link_tent = GaitParams {
+        link_count: 4,
+        ..tent_reference()
+    };
+    assert!(four_link_tent.validate().is_ok());
 }
 
 #[test]
