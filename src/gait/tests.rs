@@ -378,9 +378,15 @@ fn reversed_rows(rows: &[[f64; 7]]) -> Vec<[f64; 7]> {
 /// Step `mirrored` run on the reversed rows of step `twin`: the largest
 /// difference between its torques and the twin's reversed in time, and the
 /// largest twin torque.
-fn mirror_difference(mu: f64, twin: usize, mirrored: usize, seed: u64) -> (f64, f64) {
-    let mut params = GaitParams::reference();
+fn mirror_difference(
+    mut params: GaitParams,
+    mu: f64,
+    (twin, mirrored): (usize, usize),
+    seed: u64,
+) -> (f64, f64) {
     params.mu = mu;
+    // Controls just inside the joint range.
+    let inside = params.joint_range_rad - 0.005;
     let steps = gait_steps(6, params.gait_angle_rad, params.bump);
     let a = StepModel::new(steps[twin - 1].clone(), params);
     let b = StepModel::new(steps[mirrored - 1].clone(), params);
@@ -388,7 +394,7 @@ fn mirror_difference(mu: f64, twin: usize, mirrored: usize, seed: u64) -> (f64, 
     let p: Vec<f64> = a
         .straight_line()
         .iter()
-        .map(|v| (v + rng.uniform(-0.1, 0.1)).clamp(-0.78, 0.78))
+        .map(|v| (v + rng.uniform(-0.1, 0.1)).clamp(-inside, inside))
         .collect();
     let rows = a.control_rows(&p);
     let ra = a.evaluate(&p);
@@ -408,20 +414,36 @@ fn mirror_difference(mu: f64, twin: usize, mirrored: usize, seed: u64) -> (f64, 
 
 #[test]
 fn without_friction_mirrored_steps_are_their_twins_reversed_in_time() {
-    for (twin, mirrored) in [(1, 5), (2, 4)] {
-        for seed in 1..4 {
-            let (diff, peak) = mirror_difference(0.0, twin, mirrored, seed);
-            assert!(
-                diff < 1e-12 * peak.max(1.0),
-                "steps {twin}/{mirrored}: {diff} (peak {peak})"
-            );
-            // Friction breaks the symmetry.
-            let (diff, peak) = mirror_difference(0.4, twin, mirrored, seed);
-            assert!(
-                diff > 1e-3 * peak,
-                "steps {twin}/{mirrored} with μ = 0.4: only {diff} apart (peak {peak})"
-            );
+    // Six links: the reference bump's steps 1/5 and 2/4; the tent's 1/6,
+    // 2/5 and 3/4 (both middle steps stand on two links with one sliding).
+    let cases = [
+        (GaitParams::reference(), [(1, 5), (2, 4)].as_slice()),
+        (tent_reference(), [(1, 6), (2, 5), (3, 4)].as_slice()),
+    ];
+    for (params, pairs) in cases {
+        for &(twin, mirrored) in pairs {
+            check_mirror_pair(params, (twin, mirrored));
         }
+    }
+}
+
+/// Asserts that the mirrored step `pair.1` is its twin `pair.0` reversed
+/// in time without friction, and not with it.
+fn check_mirror_pair(params: GaitParams, (twin, mirrored): (usize, usize)) {
+    for seed in 1..4 {
+        let (diff, peak) = mirror_difference(params, 0.0, (twin, mirrored), seed);
+        assert!(
+            diff < 1e-12 * peak.max(1.0),
+            "{:?} steps {twin}/{mirrored}: {diff} (peak {peak})",
+            params.bump
+        );
+        // Friction breaks the symmetry.
+        let (diff, peak) = mirror_difference(params, 0.4, (twin, mirrored), seed);
+        assert!(
+            diff > 1e-3 * peak,
+            "{:?} steps {twin}/{mirrored} with μ = 0.4: only {diff} apart (peak {peak})",
+            params.bump
+        );
     }
 }
 
