@@ -1149,6 +1149,35 @@ fn a_base_at_the_edge_of_tipping_has_zero_margin_and_needs_the_reserve() {
 }
 
 #[test]
+fn a_tent_on_one_link_at_the_edge_of_tipping_has_zero_margin() {
+    // One base link whose centre of mass sits x ahead of its rear joint
+    // holds mg x against the tent's τ_1 = mgl cos α: the edge is
+    // x = l cos α; with the 10 % reserve it passes once 0.9 mg x ≥ τ_1.
+    let base = reference_link();
+    let (mg, l) = (base.mass_kg * GRAVITY_M_S2, base.length_m);
+    let a = 30f64.to_radians();
+    let tips = |x: f64| {
+        let link = LinkParams {
+            com_from_rear_m: x,
+            ..base
+        };
+        let r = at_rest(Mechanism::T1, &[a, -2.0 * a], 1, false, link);
+        let margin = r.stability.as_ref().unwrap().min_tip_far_end_nm().unwrap();
+        let flagged = r
+            .violations
+            .iter()
+            .any(|v| v.constraint == ConstraintKind::BaseTipFarEnd);
+        (margin, flagged)
+    };
+    let (edge, flagged) = tips(l * a.cos());
+    assert!(edge.abs() < 1e-12, "margin at the edge {edge}");
+    assert!(flagged, "zero margin leaves no reserve");
+    let holds = mg * l * a.cos() / (0.9 * mg);
+    assert!(holds < l, "a stable centre of mass lies on the link");
+    assert!(!tips(holds * 1.001).1 && tips(holds * 0.999).1);
+}
+
+#[test]
 fn a_stable_gait_exists_where_the_reference_cycle_tips() {
     // The reference six-link cycle cannot keep its base down (step 3
     // stands on one link); eleven links at 30° with a 60° joint range can.
