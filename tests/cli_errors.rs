@@ -185,6 +185,8 @@ const TABLE: &[Row] = &[
     row(&["gait", "--bump", "2", "--links", "21"], 2, &["links = 21", "an integer from 4 to 20 for bump = 2"]),
     row(&["gait", "--bump", "2", "--joint-range", "90", "--steps", "7"], 2, &["steps = 7", "from 1 to 6"]),
     row(&["gait", "--bump", "2"], 2, &["joint-range = 45°", "at or above the bump's peak joint angle (90°, for bump = 2)"]),
+    with_files(&["gait", "--bump", "2", "--joint-range", "90", "--controls", "c.json"], &[("c.json", "{\"steps\": [{\"step\": 1, \"controls\": [[0, 0, 0, 0, 0, 0, 0], [0, 0, 0, 0, 0, 0, 0], [0, 0, 0, 0, 0, 0, 0]]}]}")], 2,
+        &["controls = c.json", "steps[0].controls: 3 rows; allowed 1 row (closed T1) or 2 rows (open T1)"]),
     row(&["gait", "--gait-angle", "90"], 2, &["gait-angle = 90", "strictly between 0 and 90"]),
     row(&["gait", "--mu", "-1"], 2, &["mu = -1", "a number from 0 to 10"]),
     row(&["gait", "--samples", "2"], 2, &["samples = 2", "an integer from 3 to 2001"]),
