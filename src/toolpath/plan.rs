@@ -10,7 +10,8 @@ use super::raster::{passes_operation, raster_rows};
 use super::reach::{dilate, left_mask, reachable_surface};
 use super::roughing::{roughing, RoughingPlan};
 use super::time_estimate::path_time;
-use super::verify::{compare, simulate_program, Verification};
+use super::simulate::{cut, Segment};
+use super::verify::{compare, simulate_operations_from, simulate_program, Verification};
 use super::waterline::{waterlines, ClGrid};
 use super::{PieceToMachine, ToolpathError, ToolpathOptions};
 use crate::catalog::{Cutter, Machining};
@@ -342,7 +343,9 @@ pub fn plan_piece(
     };
     let start = [0.0, 0.0, clear.safe_z];
     let mut program = write_program(&header, &ops);
-    let (mut sim, mut log) = simulate_program(&program, &tools, &target, 0.0, start)?;
+    let (passes_sim, passes_log) = simulate_program(&program, &tools, &target, 0.0, start)?;
+    let mut sim = passes_sim.clone();
+    let mut scratch_log = passes_log.clone();
     // Rest plunges where the passes still left material a cutter reaches.
     let ball_tools: Vec<&Tool> = std::iter::once(&finish).chain(rest.as_ref()).collect();
     let mut plunge_ops = Vec::new();
@@ -358,20 +361,21 @@ pub fn plan_piece(
         if !pts.is_empty() {
             let passes: Vec<Vec<[f64; 3]>> = pts.into_iter().map(|p| vec![p]).collect();
             let op = passes_operation(OperationKind::RestPlunge, tool, &cl, &passes, clear);
-            // What this tool's plunges leave is what the next tool sees.
-            let mut with = ops.clone();
-            with.extend(plunge_ops.iter().cloned());
-            with.push(op.clone());
-            let (s2, _) =
-                simulate_program(&write_program(&header, &with), &tools, &target, 0.0, start)?;
-            sim = s2;
+            // What this tool's plunges leave is what the next tool sees
+            // (cut in memory here; the whole program is simulated from its
+            // text below).
+            cut(&mut sim, tool, &segments(&op.moves, clear.safe_z), &mut scratch_log);
             plunge_ops.push(op);
         }
     }
+    // The program's own text is what is verified: its plunges are read
+    // back and simulated onto what its passes left.
+    let (mut sim, mut log) = (passes_sim, passes_log);
     if !plunge_ops.is_empty() {
+        let passes = ops.len();
         ops.extend(plunge_ops);
         program = write_program(&header, &ops);
-        (sim, log) = simulate_program(&program, &tools, &target, 0.0, start)?;
+        simulate_operations_from(&mut sim, &mut log, &program, &tools, start, passes)?;
     }
     let verification = compare(
         &sim,
@@ -457,6 +461,25 @@ fn plunge_points(
             [x, y, z]
         })
         .collect()
+}
+
+/// The straight moves of an operation, from above its first point at the
+/// safe height (where the previous operation retracted to).
+fn segments(moves: &[super::path::Move], safe_z: f64) -> Vec<Segment> {
+    let mut out = Vec::with_capacity(moves.len());
+    let Some(first) = moves.first() else {
+        return out;
+    };
+    let mut pos = [first.to[0], first.to[1], safe_z];
+    for m in moves {
+        out.push(Segment {
+            from: pos,
+            to: m.to,
+            rapid: m.rapid,
+        });
+        pos = m.to;
+    }
+    out
 }
 
 /// Per-operation figures, with the material each removed in the

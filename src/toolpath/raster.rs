@@ -37,6 +37,12 @@ pub fn row_points(cl: &ClSurface, xa: f64, xb: f64, y: f64, step: f64) -> Vec<[f
 /// cutter's side through the edge above.
 fn refine(cl: &ClSurface, a: [f64; 3], b: [f64; 3], out: &mut Vec<[f64; 3]>) {
     let span = ((b[0] - a[0]).powi(2) + (b[1] - a[1]).powi(2)).sqrt();
+    // At the smallest span only a jump between the ends can hide a cliff
+    // (the surface is within the tolerance of its chord otherwise).
+    if span <= MIN_SPAN_MM && (a[2] - b[2]).abs() <= CHORD_TOLERANCE_MM {
+        out.push(b);
+        return;
+    }
     let (mx, my) = (0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1]));
     let mz = cl.z(mx, my);
     let off = (mz - 0.5 * (a[2] + b[2])).abs() > CHORD_TOLERANCE_MM;

@@ -54,10 +54,26 @@ pub fn simulate_program(
     let mut stock = target.clone();
     stock.z.iter_mut().for_each(|z| *z = top_z);
     let mut log = SimulationLog::default();
-    for (number, moves) in read_program(program, start)? {
-        if number == 0 && moves.iter().all(|(s, _)| s.rapid) {
-            continue; // rapids before the first tool change
-        }
+    simulate_operations_from(&mut stock, &mut log, program, tools, start, 0)?;
+    Ok((stock, log))
+}
+
+/// Simulates the operations of `program` from the `first`-th on (0-based)
+/// onto `stock`, appending to `log`: with `stock` and `log` what the
+/// operations before it left, the result is the whole program's.
+pub fn simulate_operations_from(
+    stock: &mut HeightGrid,
+    log: &mut SimulationLog,
+    program: &str,
+    tools: &[Tool],
+    start: [f64; 3],
+    first: usize,
+) -> Result<(), ToolpathError> {
+    let groups = read_program(program, start)?
+        .into_iter()
+        // Rapids before the first tool change cut nothing.
+        .filter(|(number, moves)| !(*number == 0 && moves.iter().all(|(s, _)| s.rapid)));
+    for (number, moves) in groups.skip(first) {
         let tool = tools
             .iter()
             .find(|t| t.number == number)
@@ -67,12 +83,12 @@ pub fn simulate_program(
             })?;
         let segs: Vec<Segment> = moves.iter().map(|(s, _)| *s).collect();
         let before: f64 = stock.z.iter().sum();
-        cut(&mut stock, tool, &segs, &mut log);
+        cut(stock, tool, &segs, log);
         let after: f64 = stock.z.iter().sum();
         log.removed_mm3
             .push((before - after) * stock.cell_mm * stock.cell_mm);
     }
-    Ok((stock, log))
+    Ok(())
 }
 
 /// Compares the simulated stock with the target: gouges against `target`,
