@@ -18,7 +18,9 @@
 //! [`CheckOptions::rom_tolerance_deg`]. A rod that cannot be placed (its
 //! linkage is past a toggle) blocks the motion too.
 
-use super::collision::{rod_body, trimesh_shape, Body, QueryCount};
+use super::collision::{
+    rod_body, touching_parts, trimesh_shape, Body, Invariant, QueryCount, TouchingParts,
+};
 use super::linkage::LinkageMap;
 use super::{Bound, CheckError, CheckOptions, CheckResult};
 use crate::design::ResolvedDesign;
@@ -112,13 +114,26 @@ pub struct RangeOfMotion {
     pub results: Vec<CheckResult>,
 }
 
+/// How one pair of bodies is tested.
+pub(crate) enum PairTest<'s> {
+    /// Their whole shapes.
+    Whole,
+    /// These shapes in place of theirs (their touching parts,
+    /// [`super::collision::touching_parts`]).
+    Parts(&'s SharedShape, &'s SharedShape),
+    /// Never: no part of one can reach the other.
+    Apart,
+}
+
 /// The colliding pairs among `bodies`, skipping pairs whose relative pose is
 /// the neutral one (`neutral[i]` is body i's neutral pose; checked free)
-/// unless one of them is `always[i]` (its shape changes with the pose).
-pub(crate) fn colliding_pair(
+/// unless one of them is `always[i]` (its shape changes with the pose);
+/// `test(i, j)` says how pair (i, j) is tested.
+pub(crate) fn colliding_pair<'s>(
     bodies: &[Body],
     neutral: &[Isometry3<f64>],
     always: &[bool],
+    test: impl Fn(usize, usize) -> PairTest<'s>,
     q: &mut QueryCount,
 ) -> Result<Option<(usize, usize)>, CheckError> {
     for i in 0..bodies.len() {
@@ -132,7 +147,12 @@ pub(crate) fn colliding_pair(
                     continue;
                 }
             }
-            if q.intersects(&bodies[i], &bodies[j])? {
+            let hit = match test(i, j) {
+                PairTest::Whole => q.intersects(&bodies[i], &bodies[j])?,
+                PairTest::Parts(a, b) => q.intersects_parts(&bodies[i], a, &bodies[j], b)?,
+                PairTest::Apart => q.proven_apart(),
+            };
+            if hit {
                 return Ok(Some((i, j)));
             }
         }
@@ -181,6 +201,30 @@ struct ModuleScene<'a> {
     /// The horn on each rod's servo (same order as `rods`), when the parts
     /// have one.
     horns: Vec<Option<(String, SharedShape)>>,
+    /// Per pair (i, j), i < j, of `shapes`: the parts of the two that can
+    /// touch at any pose (`None`: none can).
+    parts: Vec<((usize, usize), Option<TouchingParts>)>,
+}
+
+/// What the relative motion of two carriers keeps, whatever the pose
+/// (see [`carrier_iso`]): casing 1 turns about y and casing 2 about z, both
+/// through the joint centre (the origin), the cross stays. So casing 1
+/// against the cross keeps each point's y and distance from the y axis,
+/// casing 2 against the cross its z and distance from the z axis, and the
+/// two casings against each other each point's distance from the origin.
+/// `None` for two bodies on the same carrier (they never move apart).
+fn relative_invariant(a: Option<Carrier>, b: Option<Carrier>) -> Option<Invariant> {
+    match (a, b) {
+        (Some(Carrier::Casing1), None) | (None, Some(Carrier::Casing1)) => {
+            Some(Invariant::AxisTurn(Vector3::y_axis()))
+        }
+        (Some(Carrier::Casing2), None) | (None, Some(Carrier::Casing2)) => {
+            Some(Invariant::AxisTurn(Vector3::z_axis()))
+        }
+        (Some(Carrier::Casing1), Some(Carrier::Casing2))
+        | (Some(Carrier::Casing2), Some(Carrier::Casing1)) => Some(Invariant::OriginTurn),
+        _ => None,
+    }
 }
 
 fn carrier_iso(c: Option<Carrier>, pitch_deg: f64, yaw_deg: f64) -> Isometry3<f64> {
@@ -193,23 +237,26 @@ fn carrier_iso(c: Option<Carrier>, pitch_deg: f64, yaw_deg: f64) -> Isometry3<f6
 
 impl<'a> ModuleScene<'a> {
     fn new(parts: &'a ModuleParts) -> Result<Self, CheckError> {
-        let shapes = vec![
-            (
-                "casing_1".to_string(),
-                trimesh_shape("casing_1", &parts.casing_1.mesh)?,
-                Some(Carrier::Casing1),
-            ),
-            (
-                "casing_2".to_string(),
-                trimesh_shape("casing_2", &parts.casing_2.mesh)?,
-                Some(Carrier::Casing2),
-            ),
-            (
-                "ujoint_cross".to_string(),
-                trimesh_shape("ujoint_cross", &parts.cross.mesh)?,
-                None,
-            ),
+        let meshes = [
+            ("casing_1", &parts.casing_1.mesh, Some(Carrier::Casing1)),
+            ("casing_2", &parts.casing_2.mesh, Some(Carrier::Casing2)),
+            ("ujoint_cross", &parts.cross.mesh, None),
         ];
+        let shapes = meshes
+            .iter()
+            .map(|(n, m, c)| Ok((n.to_string(), trimesh_shape(n, m)?, *c)))
+            .collect::<Result<Vec<_>, CheckError>>()?;
+        // The rigid bodies' pairs are tested on the triangles that can come
+        // near each other at all (the bodies keep most of their surface far
+        // from the others: the pins in their bores, the casings' far ends).
+        let mut pair_parts = Vec::new();
+        for i in 0..meshes.len() {
+            for j in i + 1..meshes.len() {
+                if let Some(inv) = relative_invariant(meshes[i].2, meshes[j].2) {
+                    pair_parts.push(((i, j), touching_parts(meshes[i].1, meshes[j].1, inv)?));
+                }
+            }
+        }
         let rods = parts
             .rods
             .iter()
@@ -240,6 +287,7 @@ impl<'a> ModuleScene<'a> {
             shapes,
             rods,
             horns,
+            parts: pair_parts,
         })
     }
 
@@ -317,10 +365,17 @@ impl<'a> ModuleScene<'a> {
             Ok(b) => b,
             Err(c) => return Ok(Some(c)),
         };
+        let test = |i: usize, j: usize| match self.parts.iter().find(|(p, _)| *p == (i, j)) {
+            Some((_, Some((a, b)))) => PairTest::Parts(a, b),
+            Some((_, None)) => PairTest::Apart,
+            None => PairTest::Whole,
+        };
         Ok(
-            colliding_pair(&bodies, neutral, &self.always(), q)?.map(|(i, j)| Contact::Bodies {
-                a: bodies[i].name.clone(),
-                b: bodies[j].name.clone(),
+            colliding_pair(&bodies, neutral, &self.always(), test, q)?.map(|(i, j)| {
+                Contact::Bodies {
+                    a: bodies[i].name.clone(),
+                    b: bodies[j].name.clone(),
+                }
             }),
         )
     }
@@ -489,26 +544,44 @@ mod tests {
             },
         ];
         let neutral = vec![Isometry3::identity(); 2];
-        let mut q = QueryCount::default();
-        // Tip down is a rotation about -y (right-handed about +y lifts x > 0 down? no: it lowers z for x > 0).
-        let (t, contact) = first_contact(
-            |deg| {
-                let mut b = bodies0.clone();
-                b[0].iso = Isometry3::rotation(Vector3::y() * deg.to_radians());
-                Ok(
-                    colliding_pair(&b, &neutral, &[false, false], &mut q)?.map(|(i, j)| {
-                        Contact::Bodies {
-                            a: b[i].name.clone(),
-                            b: b[j].name.clone(),
+        // The bar turns about y against the still yoke: tested whole and
+        // on the parts that can touch under that motion, the sweep must
+        // stop at the same angle on the same contact.
+        let parts = touching_parts(&bar, &yoke, Invariant::AxisTurn(Vector3::y_axis()))
+            .unwrap()
+            .expect("the base is within the bar's reach");
+        let sweep = |cut: bool| {
+            let mut q = QueryCount::default();
+            // Tip down is a rotation about +y (it lowers z for x > 0).
+            let found = first_contact(
+                |deg| {
+                    let mut b = bodies0.clone();
+                    b[0].iso = Isometry3::rotation(Vector3::y() * deg.to_radians());
+                    let test = |_: usize, _: usize| {
+                        if cut {
+                            PairTest::Parts(&parts.0, &parts.1)
+                        } else {
+                            PairTest::Whole
                         }
-                    }),
-                )
-            },
-            0.5,
-            0.01,
-            90.0,
-        )
-        .unwrap();
+                    };
+                    Ok(
+                        colliding_pair(&b, &neutral, &[false, false], test, &mut q)?.map(
+                            |(i, j)| Contact::Bodies {
+                                a: b[i].name.clone(),
+                                b: b[j].name.clone(),
+                            },
+                        ),
+                    )
+                },
+                0.5,
+                0.01,
+                90.0,
+            )
+            .unwrap();
+            (found, q.0)
+        };
+        let ((t, contact), queries) = sweep(false);
+        assert_eq!(sweep(true), ((t, contact.clone()), queries));
         let closed = ((c / (a * a + h * h).sqrt()).asin() - (h / a).atan()).to_degrees();
         assert!((t - closed).abs() <= 0.011, "{t} vs {closed}");
         assert_eq!(
@@ -518,7 +591,91 @@ mod tests {
                 b: "yoke".into()
             })
         );
-        assert!(q.0 > 10);
+        assert!(queries > 10);
+    }
+
+    /// Pair (i, j) of the scene at a pose, tested whole and on its parts.
+    fn whole_and_parts(
+        scene: &ModuleScene,
+        (i, j): (usize, usize),
+        pitch: f64,
+        yaw: f64,
+    ) -> (bool, bool) {
+        let b: Vec<Body> = scene
+            .shapes
+            .iter()
+            .map(|(n, s, c)| Body {
+                name: n.clone(),
+                shape: s.clone(),
+                iso: carrier_iso(*c, pitch, yaw),
+            })
+            .collect();
+        let mut q = QueryCount::default();
+        let whole = q.intersects(&b[i], &b[j]).unwrap();
+        let parts = match scene.parts.iter().find(|(p, _)| *p == (i, j)) {
+            Some((_, Some((sa, sb)))) => q.intersects_parts(&b[i], sa, &b[j], sb).unwrap(),
+            Some((_, None)) => q.proven_apart(),
+            None => panic!("no parts for pair {i}, {j}"),
+        };
+        (whole, parts)
+    }
+
+    #[test]
+    fn the_reference_rigid_pairs_touch_on_their_parts_exactly_when_whole() {
+        // Over the sweeps' whole pose range (each axis to 90 deg either
+        // way, so every corner too), at 4.5 deg steps and at poses the
+        // casings touch, the cut-down pairs answer as the whole bodies.
+        for lightening in [false, true] {
+            let (_, p) = test_support::design_with(crate::design::DesignInput {
+                lightening: Some(lightening),
+                ..Default::default()
+            });
+            let scene = ModuleScene::new(&p).unwrap();
+            let mut touching = 0;
+            for k in -20..=20 {
+                for m in -20..=20 {
+                    let (pitch, yaw) = (4.5 * k as f64, 4.5 * m as f64);
+                    for pair in [(0, 1), (0, 2), (1, 2)] {
+                        let (whole, parts) = whole_and_parts(&scene, pair, pitch, yaw);
+                        assert_eq!(whole, parts, "{pair:?} at pitch {pitch}, yaw {yaw}");
+                        touching += whole as usize;
+                    }
+                }
+            }
+            assert!(touching > 50, "{touching} touching poses");
+            // Where the sweeps stop on the casings, either side of contact.
+            let r = check_range_of_motion(
+                &test_support::design_with(crate::design::DesignInput {
+                    lightening: Some(lightening),
+                    ..Default::default()
+                })
+                .0,
+                &p,
+                &CheckOptions::default(),
+            )
+            .unwrap();
+            for s in &r.sweeps {
+                for f in [1.0, 1.0 + 1e-3] {
+                    let (pitch, yaw) = (s.limit_deg[0] * f, s.limit_deg[1] * f);
+                    for pair in [(0, 1), (0, 2), (1, 2)] {
+                        let (whole, parts) = whole_and_parts(&scene, pair, pitch, yaw);
+                        assert_eq!(whole, parts, "{pair:?} at {pitch}, {yaw}");
+                    }
+                }
+            }
+            // The pins turn in their bores, clear at every angle: the
+            // cross's pairs keep few or none of their triangles.
+            for (pair, cut) in &scene.parts {
+                let kept = cut.as_ref().map_or(0, |(a, b)| {
+                    a.as_trimesh().unwrap().indices().len()
+                        + b.as_trimesh().unwrap().indices().len()
+                });
+                eprintln!("lightening {lightening}: pair {pair:?} keeps {kept} triangles");
+                if pair.1 == 2 {
+                    assert!(kept < 200, "{pair:?} keeps {kept}");
+                }
+            }
+        }
     }
 
     #[test]
