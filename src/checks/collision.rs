@@ -60,11 +60,13 @@ pub(crate) enum Invariant {
 const INVARIANT_GAP_MM: f64 = 1e-3;
 
 /// Per triangle of `mesh`, the ranges of the invariant's quantities
-/// over the whole triangle (not only its corners): `[lo, hi]` of the
-/// coordinate along the axis (unused for [`Invariant::OriginTurn`]) and of
-/// the distance from the axis (or the origin).
-fn invariant_ranges(mesh: &Mesh, inv: Invariant) -> Vec<[[f64; 2]; 2]> {
+/// over the whole triangle (not only its corners), for a turn about an axis
+/// (or a point) through `centre`: `[lo, hi]` of the coordinate along the
+/// axis (unused for [`Invariant::OriginTurn`]) and of the distance from the
+/// axis (or the centre).
+fn invariant_ranges(mesh: &Mesh, inv: Invariant, centre: &Point3<f64>) -> Vec<[[f64; 2]; 2]> {
     mesh.triangles_points()
+        .map(|t| t.map(|p| Point3::from(p - centre)))
         .map(|[a, b, c]| match inv {
             Invariant::AxisTurn(u) => {
                 let along = [a, b, c].map(|p| p.coords.dot(&u));
@@ -147,10 +149,27 @@ pub(crate) fn touching_parts(
     b: &Mesh,
     inv: Invariant,
 ) -> Result<Option<TouchingParts>, CheckError> {
-    let (ra, rb) = (invariant_ranges(a, inv), invariant_ranges(b, inv));
-    let apart = |p: &[f64; 2], q: &[f64; 2]| {
-        p[0] > q[1] + INVARIANT_GAP_MM || q[0] > p[1] + INVARIANT_GAP_MM
-    };
+    parts_within(a, b, inv, &Point3::origin(), INVARIANT_GAP_MM)
+}
+
+/// The parts of two meshes that can come within `reach_mm` of each other
+/// under a relative turn about an axis (or a point) through `centre` that
+/// keeps `inv`: each mesh cut down to the triangles whose invariant ranges
+/// come within `reach_mm` of some triangle of the other. Every pair with a
+/// dropped triangle stays farther apart than `reach_mm` at every angle.
+/// `None` when no triangle is left.
+pub(crate) fn parts_within(
+    a: &Mesh,
+    b: &Mesh,
+    inv: Invariant,
+    centre: &Point3<f64>,
+    reach_mm: f64,
+) -> Result<Option<TouchingParts>, CheckError> {
+    let (ra, rb) = (
+        invariant_ranges(a, inv, centre),
+        invariant_ranges(b, inv, centre),
+    );
+    let apart = |p: &[f64; 2], q: &[f64; 2]| p[0] > q[1] + reach_mm || q[0] > p[1] + reach_mm;
     let near = |x: &[[f64; 2]; 2], y: &[[f64; 2]; 2]| !apart(&x[0], &y[0]) && !apart(&x[1], &y[1]);
     let mut keep_a = vec![false; ra.len()];
     let mut keep_b = vec![false; rb.len()];
@@ -227,6 +246,24 @@ impl QueryCount {
         false
     }
 
+    /// [`Self::distance`] of `a` and `b` with the shapes `sa` and `sb` in
+    /// place of theirs (their [`parts_within`]).
+    pub fn distance_parts(
+        &mut self,
+        a: &Body,
+        sa: &SharedShape,
+        b: &Body,
+        sb: &SharedShape,
+    ) -> Result<f64, CheckError> {
+        self.0 += 1;
+        query::distance(&a.iso, sa.as_ref(), &b.iso, sb.as_ref()).map_err(|_| {
+            CheckError::UnsupportedQuery {
+                a: a.name.clone(),
+                b: b.name.clone(),
+            }
+        })
+    }
+
     /// Smallest distance between `a` and `b`, mm (0 when they touch).
     pub fn distance(&mut self, a: &Body, b: &Body) -> Result<f64, CheckError> {
         self.0 += 1;
@@ -278,7 +315,7 @@ mod tests {
             Invariant::AxisTurn(axis),
             Invariant::OriginTurn,
         ] {
-            let ranges = invariant_ranges(&mesh, inv);
+            let ranges = invariant_ranges(&mesh, inv, &Point3::origin());
             for (t, r) in ranges.iter().enumerate() {
                 let [a, b, c] = mesh.triangle_points(t);
                 let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);

@@ -561,21 +561,28 @@ pub fn unreached_area_mm2(
 /// Per cutter, per cell: does the cutter reach the cell (leaves no more
 /// than [`LEFT_TOLERANCE_MM`] and the cell is within its reach)?
 fn reached_cells(hf: &HeightField, cutters: &[Reach]) -> (Vec<Vec<bool>>, Vec<f64>) {
+    use rayon::prelude::*;
     let top = hf.height.iter().copied().fold(f64::NEG_INFINITY, f64::max);
     let depth: Vec<f64> = hf.height.iter().map(|h| top - h).collect();
-    // One rest-material pass per distinct diameter gives both shapes.
-    let mut by_diameter: Vec<(f64, Vec<f64>, Vec<f64>)> = Vec::new();
-    let mut out = Vec::new();
+    // One rest-material pass per distinct diameter gives both shapes (the
+    // passes are independent: on rayon's pool, in diameter order).
+    let mut diameters: Vec<f64> = Vec::new();
     for c in cutters {
-        if !by_diameter
-            .iter()
-            .any(|(d, _, _)| (*d - c.diameter_mm).abs() < 1e-9)
-        {
-            let r = 0.5 * c.diameter_mm;
+        if !diameters.iter().any(|d| (*d - c.diameter_mm).abs() < 1e-9) {
+            diameters.push(c.diameter_mm);
+        }
+    }
+    let by_diameter: Vec<(f64, Vec<f64>, Vec<f64>)> = diameters
+        .par_iter()
+        .map(|&d| {
+            let r = 0.5 * d;
             // Fitted one cell under, cut one cell over (see unreachable_regions).
             let (f, b) = rest_material_by_shape(hf, r - hf.cell, r + hf.cell);
-            by_diameter.push((c.diameter_mm, f, b));
-        }
+            (d, f, b)
+        })
+        .collect();
+    let mut out = Vec::new();
+    for c in cutters {
         let (_, f, b) = by_diameter
             .iter()
             .find(|(d, _, _)| (*d - c.diameter_mm).abs() < 1e-9)
@@ -646,8 +653,10 @@ pub fn check_machinability(
         part.mesh.triangles.clone(),
     );
     let margin = largest + 2.0 * opts.machining_grid_mm;
+    // The two halves are independent: on rayon's pool, in half order.
+    use rayon::prelude::*;
     [MoldHalf::Top, MoldHalf::Bottom]
-        .into_iter()
+        .into_par_iter()
         .map(|half| {
             let hf = mold_height_field(&mesh, part.parting.plane_mm, half, opts.machining_grid_mm, margin);
             let (reached, depth) = reached_cells(&hf, &cutters);

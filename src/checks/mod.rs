@@ -278,28 +278,27 @@ pub fn run_all(
         })
         .collect();
     let structure = structure::check_structure(design, parts, &linkages, opts.safety_factor);
-    // The range-of-motion sweep is the longest check and shares nothing
-    // mutable with the others: run it on a second core meanwhile.
-    std::thread::scope(|scope| {
-        let rom = scope.spawn(|| range_of_motion::check_range_of_motion(design, parts, opts));
-        let rest = run_static_checks(design, parts, opts);
-        let rom = rom
-            .join()
-            .unwrap_or_else(|panic| std::panic::resume_unwind(panic))?;
-        let (section, walls, moldability, machinability) = rest?;
-        checks.extend(rom.results.iter().cloned());
-        finish(
-            checks,
-            linkages,
-            rom,
-            section,
-            walls,
-            moldability,
-            machinability,
-            structure,
-            opts,
-        )
-    })
+    // The checks share nothing mutable: the range-of-motion sweep, the
+    // walls and each mold half's machinability run on rayon's pool (one
+    // thread per core), their results gathered in the fixed order.
+    let (rom, rest) = rayon::join(
+        || range_of_motion::check_range_of_motion(design, parts, opts),
+        || run_static_checks(design, parts, opts),
+    );
+    let rom = rom?;
+    let (section, walls, moldability, machinability) = rest?;
+    checks.extend(rom.results.iter().cloned());
+    finish(
+        checks,
+        linkages,
+        rom,
+        section,
+        walls,
+        moldability,
+        machinability,
+        structure,
+        opts,
+    )
 }
 
 type StaticChecks = (
@@ -326,14 +325,21 @@ fn run_static_checks(
         };
         return Ok((section, none, Vec::new(), Vec::new()));
     }
-    let walls = walls::check_walls(design, parts)?;
+    use rayon::prelude::*;
+    let (walls, machinability) = rayon::join(
+        || walls::check_walls(design, parts),
+        || {
+            [&parts.casing_1, &parts.casing_2]
+                .into_par_iter()
+                .map(|p| machinability::check_machinability(p, design.cutter_diameter_mm, opts))
+                .collect::<Vec<_>>()
+        },
+    );
+    let walls = walls?;
+    let machinability: Vec<_> = machinability.into_iter().flatten().collect();
     let moldability: Vec<_> = [&parts.casing_1, &parts.casing_2]
         .into_iter()
         .map(moldability::check_moldability)
-        .collect();
-    let machinability: Vec<_> = [&parts.casing_1, &parts.casing_2]
-        .into_iter()
-        .flat_map(|p| machinability::check_machinability(p, design.cutter_diameter_mm, opts))
         .collect();
     Ok((section, walls, moldability, machinability))
 }

@@ -10,7 +10,7 @@
 //! the cutter diameter. Drilled holes are not molded: faces inside a
 //! drilled feature's region neither start rays nor stop them.
 
-use super::collision::{rod_body, trimesh_shape, Body, QueryCount};
+use super::collision::{parts_within, rod_body, trimesh_shape, Body, Invariant, QueryCount};
 use super::raycast::TriangleSoup;
 use super::{Bound, CheckError, CheckResult};
 use crate::design::ResolvedDesign;
@@ -278,6 +278,16 @@ pub fn check_walls(
 
 /// Horn angles sampled per degree of servo travel.
 const HORN_SAMPLES_PER_DEG: f64 = 1.0;
+/// How much farther than at the first angle the horn's near parts reach,
+/// mm: the horn's tip moves a few mm over its travel, so the nearest
+/// distance at the other angles stays within this of the first one (a
+/// distance beyond it is measured on the whole bodies, so the value only
+/// sets the speed, never the result).
+const HORN_REACH_MM: f64 = 5.0;
+/// Distances on the near parts closer than this to their reach are
+/// measured whole too, mm: the near parts' bound holds for the exact
+/// distances, and GJK's rounding is some 1e-12 mm.
+const HORN_REACH_MARGIN_MM: f64 = 1e-6;
 
 /// Per horn: the smallest distance from the horn, turned about its shaft
 /// over the servo's whole travel (the recess is sized for it), to the half
@@ -305,6 +315,7 @@ fn horn_clearances(
         };
         let shape = trimesh_shape(&name, &h.mesh)?;
         let (mut least, mut at_deg) = (f64::INFINITY, 0.0);
+        let mut near = None;
         for k in 0..=steps {
             let deg = -travel + 2.0 * travel * k as f64 / steps as f64;
             let a = Body {
@@ -312,7 +323,31 @@ fn horn_clearances(
                 shape: shape.clone(),
                 iso: about_shaft(h.shaft_center_mm, h.shaft_axis, deg.to_radians()),
             };
-            let d = q.distance(&a, &b)?;
+            let d = match &near {
+                // The horn only turns about its shaft against its half, so
+                // the triangles of the two that stay farther than `reach`
+                // apart at every angle cannot hold a distance below it: a
+                // distance on the near parts up to `reach` is the whole
+                // bodies' (the pair that gives it is there, every dropped
+                // pair is farther); a larger one is measured whole.
+                Some((reach, Some((hs, cs)))) => {
+                    let d = q.distance_parts(&a, hs, &b, cs)?;
+                    if d <= *reach - HORN_REACH_MARGIN_MM {
+                        d
+                    } else {
+                        q.distance(&a, &b)?
+                    }
+                }
+                _ => q.distance(&a, &b)?,
+            };
+            if near.is_none() {
+                let reach = d + HORN_REACH_MM;
+                let turn = Invariant::AxisTurn(nalgebra::Unit::new_normalize(h.shaft_axis));
+                near = Some((
+                    reach,
+                    parts_within(&h.mesh, &carrier.mesh, turn, &h.shaft_center_mm, reach)?,
+                ));
+            }
             if d < least {
                 (least, at_deg) = (d, deg);
             }
@@ -527,6 +562,55 @@ mod tests {
         let bad = rows(&d, &p);
         assert!(!bad[0].pass, "{:?}", bad[0]);
         assert_eq!(bad[1].value, ok[1].value);
+    }
+
+    #[test]
+    fn horn_clearances_on_the_near_parts_are_the_whole_bodies() {
+        // The old exhaustive form: every angle measured on the whole horn
+        // and casing. The rows must agree to the last digit, lightened or
+        // not, and with the horn moved nearer its recess end.
+        for lightening in [false, true] {
+            let (d, mut p) = test_support::design_with(crate::design::DesignInput {
+                lightening: Some(lightening),
+                ..Default::default()
+            });
+            for shift in [0.0, 3.0] {
+                p.horns[0].mesh = p.horns[0].mesh.translated(Vector3::new(shift, 0.0, 0.0));
+                let mut q = QueryCount::default();
+                let rows = horn_clearances(&d, &p, &mut q).unwrap();
+                let travel = d.servo.travel_deg;
+                let steps = (2.0 * travel * HORN_SAMPLES_PER_DEG).ceil().max(2.0) as usize;
+                for (h, row) in p.horns.iter().zip(&rows) {
+                    let carrier = p.part(h.carrier.part());
+                    let b = Body {
+                        name: "casing".into(),
+                        shape: trimesh_shape("casing", &carrier.mesh).unwrap(),
+                        iso: Isometry3::identity(),
+                    };
+                    let shape = trimesh_shape("horn", &h.mesh).unwrap();
+                    let (mut least, mut at_deg) = (f64::INFINITY, 0.0);
+                    for k in 0..=steps {
+                        let deg = -travel + 2.0 * travel * k as f64 / steps as f64;
+                        let a = Body {
+                            name: "horn".into(),
+                            shape: shape.clone(),
+                            iso: about_shaft(h.shaft_center_mm, h.shaft_axis, deg.to_radians()),
+                        };
+                        let dist = q.distance(&a, &b).unwrap();
+                        if dist < least {
+                            (least, at_deg) = (dist, deg);
+                        }
+                    }
+                    let least = (least / CLEARANCE_RESOLUTION_MM).round() * CLEARANCE_RESOLUTION_MM;
+                    assert_eq!(row.value, least, "{}", row.name);
+                    assert!(
+                        row.detail.contains(&format!("nearest at {at_deg:.1} deg")),
+                        "{}",
+                        row.detail
+                    );
+                }
+            }
+        }
     }
 
     #[test]
