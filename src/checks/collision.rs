@@ -246,24 +246,6 @@ impl QueryCount {
         false
     }
 
-    /// [`Self::distance`] of `a` and `b` with the shapes `sa` and `sb` in
-    /// place of theirs (their [`parts_within`]).
-    pub fn distance_parts(
-        &mut self,
-        a: &Body,
-        sa: &SharedShape,
-        b: &Body,
-        sb: &SharedShape,
-    ) -> Result<f64, CheckError> {
-        self.0 += 1;
-        query::distance(&a.iso, sa.as_ref(), &b.iso, sb.as_ref()).map_err(|_| {
-            CheckError::UnsupportedQuery {
-                a: a.name.clone(),
-                b: b.name.clone(),
-            }
-        })
-    }
-
     /// Smallest distance between `a` and `b`, mm (0 when they touch).
     pub fn distance(&mut self, a: &Body, b: &Body) -> Result<f64, CheckError> {
         self.0 += 1;

@@ -10,7 +10,7 @@
 //! the cutter diameter. Drilled holes are not molded: faces inside a
 //! drilled feature's region neither start rays nor stop them.
 
-use super::collision::{parts_within, rod_body, trimesh_shape, Body, Invariant, QueryCount};
+use super::collision::{rod_body, trimesh_shape, Body, QueryCount};
 use super::raycast::TriangleSoup;
 use super::{Bound, CheckError, CheckResult};
 use crate::design::ResolvedDesign;
@@ -278,16 +278,93 @@ pub fn check_walls(
 
 /// Horn angles sampled per degree of servo travel.
 const HORN_SAMPLES_PER_DEG: f64 = 1.0;
-/// How much farther than at the first angle the horn's near parts reach,
-/// mm: the horn's tip moves a few mm over its travel, so the nearest
-/// distance at the other angles stays within this of the first one (a
-/// distance beyond it is measured on the whole bodies, so the value only
-/// sets the speed, never the result).
-const HORN_REACH_MM: f64 = 5.0;
-/// Distances on the near parts closer than this to their reach are
-/// measured whole too, mm: the near parts' bound holds for the exact
-/// distances, and GJK's rounding is some 1e-12 mm.
-const HORN_REACH_MARGIN_MM: f64 = 1e-6;
+/// Allowance for GJK's rounding in a horn triangle's distance bound, mm:
+/// the bound holds for exact distances and GJK's are some 1e-12 mm off, so
+/// a triangle is skipped only when its bound clears the best distance so
+/// far by this twice over (for the distance it was bounded from and for
+/// its own).
+const HORN_ROUNDING_MM: f64 = 1e-6;
+
+/// A horn turning about its shaft against its fixed half, measured the
+/// way parry measures a triangle mesh against a shape (the least over the
+/// horn's triangles of each triangle's distance to the half, the same
+/// calls), but skipping triangles that cannot be the nearest: turning by
+/// Δ about the shaft moves each point of a triangle by at most its radius
+/// from the shaft axis times Δ (the arc), so a triangle's distance at this
+/// angle is at least its distance where last measured less that. Triangles
+/// are tried from the lowest bound up and the rest skipped once their
+/// bound reaches the best distance found: the least is exactly parry's.
+struct TurningHorn {
+    triangles: Vec<parry3d_f64::shape::Triangle>,
+    /// Largest distance of each triangle's corners from the shaft axis, mm.
+    radius: Vec<f64>,
+    /// Each triangle's distance when last measured, mm, and the angle then,
+    /// rad (`None` before the first).
+    last: Vec<Option<(f64, f64)>>,
+}
+
+impl TurningHorn {
+    fn new(
+        shape: &parry3d_f64::shape::SharedShape,
+        centre: Point3<f64>,
+        axis: Vector3<f64>,
+    ) -> Self {
+        let u = axis.normalize();
+        let triangles: Vec<_> = shape
+            .as_trimesh()
+            .map(|m| m.triangles().collect())
+            .unwrap_or_default();
+        let radius = triangles
+            .iter()
+            .map(|t| {
+                [t.a, t.b, t.c]
+                    .iter()
+                    .map(|p| {
+                        let r = p - centre;
+                        (r - u * r.dot(&u)).norm()
+                    })
+                    .fold(0.0, f64::max)
+            })
+            .collect();
+        let last = vec![None; triangles.len()];
+        TurningHorn {
+            triangles,
+            radius,
+            last,
+        }
+    }
+
+    /// The distance from the horn `a` (turned to `angle_rad`) to its half
+    /// `b`, as `q.distance(a, b)` gives it.
+    fn distance(&mut self, a: &Body, b: &Body, angle_rad: f64, q: &mut QueryCount) -> f64 {
+        use parry3d_f64::query::{DefaultQueryDispatcher, QueryDispatcher};
+        q.0 += 1;
+        // What parry's query::distance hands its composite-shape search.
+        let pos12 = a.iso.inv_mul(&b.iso);
+        let bound = |t: usize| match self.last[t] {
+            Some((d, at)) => d - self.radius[t] * (angle_rad - at).abs() - 2.0 * HORN_ROUNDING_MM,
+            None => f64::NEG_INFINITY,
+        };
+        let mut order: Vec<(f64, usize)> =
+            (0..self.triangles.len()).map(|t| (bound(t), t)).collect();
+        order.sort_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)));
+        let mut best = f64::MAX;
+        for (lb, t) in order {
+            if lb >= best {
+                break;
+            }
+            if let Ok(d) =
+                DefaultQueryDispatcher.distance(&pos12, &self.triangles[t], b.shape.as_ref())
+            {
+                self.last[t] = Some((d, angle_rad));
+                if d < best {
+                    best = d;
+                }
+            }
+        }
+        best
+    }
+}
 
 /// Per horn: the smallest distance from the horn, turned about its shaft
 /// over the servo's whole travel (the recess is sized for it), to the half
@@ -314,8 +391,8 @@ fn horn_clearances(
             iso: Isometry3::identity(),
         };
         let shape = trimesh_shape(&name, &h.mesh)?;
+        let mut horn = TurningHorn::new(&shape, h.shaft_center_mm, h.shaft_axis);
         let (mut least, mut at_deg) = (f64::INFINITY, 0.0);
-        let mut near = None;
         for k in 0..=steps {
             let deg = -travel + 2.0 * travel * k as f64 / steps as f64;
             let a = Body {
@@ -323,31 +400,7 @@ fn horn_clearances(
                 shape: shape.clone(),
                 iso: about_shaft(h.shaft_center_mm, h.shaft_axis, deg.to_radians()),
             };
-            let d = match &near {
-                // The horn only turns about its shaft against its half, so
-                // the triangles of the two that stay farther than `reach`
-                // apart at every angle cannot hold a distance below it: a
-                // distance on the near parts up to `reach` is the whole
-                // bodies' (the pair that gives it is there, every dropped
-                // pair is farther); a larger one is measured whole.
-                Some((reach, Some((hs, cs)))) => {
-                    let d = q.distance_parts(&a, hs, &b, cs)?;
-                    if d <= *reach - HORN_REACH_MARGIN_MM {
-                        d
-                    } else {
-                        q.distance(&a, &b)?
-                    }
-                }
-                _ => q.distance(&a, &b)?,
-            };
-            if near.is_none() {
-                let reach = d + HORN_REACH_MM;
-                let turn = Invariant::AxisTurn(nalgebra::Unit::new_normalize(h.shaft_axis));
-                near = Some((
-                    reach,
-                    parts_within(&h.mesh, &carrier.mesh, turn, &h.shaft_center_mm, reach)?,
-                ));
-            }
+            let d = horn.distance(&a, &b, deg.to_radians(), q);
             if d < least {
                 (least, at_deg) = (d, deg);
             }
