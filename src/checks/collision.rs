@@ -134,6 +134,143 @@ fn distance_to_origin_2d(t: &[Point2<f64>; 3]) -> f64 {
         .fold(f64::INFINITY, f64::min)
 }
 
+/// A box holding every place a triangle takes while it turns about the
+/// coordinate axis `axis` (0, 1, 2 for x, y, z) through the origin by any
+/// angle up to `max_rad` either way, mm: the triangle's range along the
+/// axis, and across it the box of the annular sector its projection sweeps
+/// (its distance range from the axis, its polar angle range widened by the
+/// turn; the whole disc when the projection holds the axis or the turn
+/// wraps).
+fn swept_box(tri: &[Point3<f64>; 3], axis: usize, max_rad: f64) -> [[f64; 2]; 3] {
+    use std::f64::consts::{PI, TAU};
+    // Across the axis: coordinates (c1, c2) in a right-handed order.
+    let (c1, c2) = ((axis + 1) % 3, (axis + 2) % 3);
+    let flat = tri.map(|p| Point2::new(p[c1], p[c2]));
+    let r_hi = max3(flat.map(|p| p.coords.norm()));
+    let r_lo = distance_to_origin_2d(&flat);
+    let mut out = [[0.0; 2]; 3];
+    let along = tri.map(|p| p[axis]);
+    out[axis] = [min3(along), max3(along)];
+    let disc = [[-r_hi, r_hi], [-r_hi, r_hi]];
+    let across = if r_lo <= 0.0 {
+        disc
+    } else {
+        // The projection misses the origin, so it subtends less than half
+        // a turn: its corners' angles taken relative to the first corner's
+        // lie in (-π, π) and their extremes bound it.
+        let a0 = flat[0].y.atan2(flat[0].x);
+        let rel = flat.map(|p| {
+            let mut d = p.y.atan2(p.x) - a0;
+            if d > PI {
+                d -= TAU;
+            } else if d < -PI {
+                d += TAU;
+            }
+            d
+        });
+        let (lo, hi) = (a0 + min3(rel) - max_rad, a0 + max3(rel) + max_rad);
+        if hi - lo >= TAU {
+            disc
+        } else {
+            // Range of cos and sin over [lo, hi]: the ends and every
+            // multiple of π/2 inside.
+            let (mut cos, mut sin) = (
+                [lo.cos().min(hi.cos()), lo.cos().max(hi.cos())],
+                [lo.sin().min(hi.sin()), lo.sin().max(hi.sin())],
+            );
+            let mut k = (lo / (0.5 * PI)).ceil();
+            while k * 0.5 * PI <= hi {
+                match (k as i64).rem_euclid(4) {
+                    0 => cos[1] = 1.0,
+                    1 => sin[1] = 1.0,
+                    2 => cos[0] = -1.0,
+                    _ => sin[0] = -1.0,
+                }
+                k += 1.0;
+            }
+            // x = r cos a over r in [r_lo, r_hi]: largest at r_hi where the
+            // cosine is positive, at r_lo where negative (and likewise the
+            // least).
+            let span = |c: [f64; 2]| {
+                let at = |v: f64, big: bool| {
+                    if (v >= 0.0) == big {
+                        r_hi * v
+                    } else {
+                        r_lo * v
+                    }
+                };
+                [at(c[0], false), at(c[1], true)]
+            };
+            [span(cos), span(sin)]
+        }
+    };
+    out[c1] = across[0];
+    out[c2] = across[1];
+    out
+}
+
+/// The parts of two meshes that can touch while `a` turns about the
+/// coordinate axis `axis_a` and `b` about `axis_b`, both through the
+/// origin, each by at most `max_rad` either way: each cut down to the
+/// triangles whose [`swept_box`] comes within [`INVARIANT_GAP_MM`] of the
+/// swept box of some triangle of the other that is also within reach under
+/// `inv` (the relative motion's invariant). A pair with a dropped triangle
+/// is apart at every pose in range. `None` when no triangle is left.
+pub(crate) fn touching_parts_in_range(
+    a: &Mesh,
+    b: &Mesh,
+    inv: Invariant,
+    (axis_a, axis_b): (usize, usize),
+    max_rad: f64,
+) -> Result<Option<TouchingParts>, CheckError> {
+    let o = Point3::origin();
+    let (ra, rb) = (invariant_ranges(a, inv, &o), invariant_ranges(b, inv, &o));
+    let sa: Vec<_> = a
+        .triangles_points()
+        .map(|t| swept_box(&t, axis_a, max_rad))
+        .collect();
+    let sb: Vec<_> = b
+        .triangles_points()
+        .map(|t| swept_box(&t, axis_b, max_rad))
+        .collect();
+    let g = INVARIANT_GAP_MM;
+    let apart = |p: &[f64; 2], q: &[f64; 2]| p[0] > q[1] + g || q[0] > p[1] + g;
+    let mut keep_a = vec![false; ra.len()];
+    let mut keep_b = vec![false; rb.len()];
+    for i in 0..ra.len() {
+        for j in 0..rb.len() {
+            if (0..3).any(|k| apart(&sa[i][k], &sb[j][k])) {
+                continue;
+            }
+            if apart(&ra[i][0], &rb[j][0]) || apart(&ra[i][1], &rb[j][1]) {
+                continue;
+            }
+            keep_a[i] = true;
+            keep_b[j] = true;
+        }
+    }
+    match (cut_mesh(a, &keep_a)?, cut_mesh(b, &keep_b)?) {
+        (Some(sa), Some(sb)) => Ok(Some((sa, sb))),
+        _ => Ok(None),
+    }
+}
+
+/// A collision shape of the triangles of `m` that `keep` marks (`None`
+/// when none is).
+fn cut_mesh(m: &Mesh, keep: &[bool]) -> Result<Option<SharedShape>, CheckError> {
+    let triangles: Vec<[u32; 3]> = m
+        .triangles
+        .iter()
+        .zip(keep)
+        .filter(|(_, k)| **k)
+        .map(|(t, _)| *t)
+        .collect();
+    if triangles.is_empty() {
+        return Ok(None);
+    }
+    trimesh_shape("near part", &Mesh::new(m.vertices.clone(), triangles)).map(Some)
+}
+
 /// The cut-down shapes of two bodies, in the order given.
 pub(crate) type TouchingParts = (SharedShape, SharedShape);
 
@@ -181,20 +318,7 @@ pub(crate) fn parts_within(
             }
         }
     }
-    let cut = |m: &Mesh, keep: &[bool], name: &str| -> Result<Option<SharedShape>, CheckError> {
-        let triangles: Vec<[u32; 3]> = m
-            .triangles
-            .iter()
-            .zip(keep)
-            .filter(|(_, k)| **k)
-            .map(|(t, _)| *t)
-            .collect();
-        if triangles.is_empty() {
-            return Ok(None);
-        }
-        trimesh_shape(name, &Mesh::new(m.vertices.clone(), triangles)).map(Some)
-    };
-    match (cut(a, &keep_a, "near part")?, cut(b, &keep_b, "near part")?) {
+    match (cut_mesh(a, &keep_a)?, cut_mesh(b, &keep_b)?) {
         (Some(sa), Some(sb)) => Ok(Some((sa, sb))),
         _ => Ok(None),
     }
@@ -333,6 +457,46 @@ mod tests {
                 for k in 0..2 {
                     assert!(lo[k] - r[k][0] <= reach, "{inv:?} {t}: low {lo:?} {r:?}");
                     assert!(r[k][1] - hi[k] <= 1e-9, "{inv:?} {t}: high {hi:?} {r:?}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn swept_boxes_hold_every_turned_point() {
+        // Triangles turned about each axis by angles over the range (ends
+        // included): every point of every turned copy lies in the box.
+        let mut s = 11u64;
+        for axis in 0..3 {
+            for t in 0..200 {
+                let scale = if t % 4 == 0 { 3.0 } else { 60.0 };
+                let tri = [0; 3].map(|_| {
+                    Point3::new(
+                        scale * (lcg(&mut s) - 0.5),
+                        scale * (lcg(&mut s) - 0.5),
+                        scale * (lcg(&mut s) - 0.5),
+                    )
+                });
+                let max_rad = [0.3, 1.2, 1.6, 3.5][t % 4];
+                let b = swept_box(&tri, axis, max_rad);
+                let mut u = Vector3::zeros();
+                u[axis] = 1.0;
+                for k in 0..=40 {
+                    let angle = -max_rad + 2.0 * max_rad * k as f64 / 40.0;
+                    let rot = nalgebra::Rotation3::from_axis_angle(&Unit::new_normalize(u), angle);
+                    for i in 0..=10 {
+                        for j in 0..=10 - i {
+                            let (w1, w2) = (i as f64 / 10.0, j as f64 / 10.0);
+                            let p = tri[0] + (tri[1] - tri[0]) * w1 + (tri[2] - tri[0]) * w2;
+                            let q = rot * p;
+                            for c in 0..3 {
+                                assert!(
+                                    q[c] >= b[c][0] - 1e-9 && q[c] <= b[c][1] + 1e-9,
+                                    "axis {axis} triangle {t} angle {angle}: {q:?} outside {b:?}"
+                                );
+                            }
+                        }
+                    }
                 }
             }
         }

@@ -204,6 +204,17 @@ struct ModuleScene<'a> {
     /// Per pair (i, j), i < j, of `shapes`: the parts of the two that can
     /// touch at any pose (`None`: none can).
     parts: Vec<((usize, usize), Option<TouchingParts>)>,
+    /// Largest |pitch| and |yaw| the casings' cut pair holds for, degrees.
+    max_deg: f64,
+}
+
+/// The coordinate axis a carrier turns about ([`carrier_iso`]).
+fn carrier_axis(c: Option<Carrier>) -> Option<usize> {
+    match c {
+        Some(Carrier::Casing1) => Some(1),
+        Some(Carrier::Casing2) => Some(2),
+        None => None,
+    }
 }
 
 /// What the relative motion of two carriers keeps, whatever the pose
@@ -236,7 +247,9 @@ fn carrier_iso(c: Option<Carrier>, pitch_deg: f64, yaw_deg: f64) -> Isometry3<f6
 }
 
 impl<'a> ModuleScene<'a> {
-    fn new(parts: &'a ModuleParts) -> Result<Self, CheckError> {
+    /// The scene for poses within `max_deg` of neutral on each axis
+    /// (beyond it the casings' pair is tested whole).
+    fn new(parts: &'a ModuleParts, max_deg: f64) -> Result<Self, CheckError> {
         let meshes = [
             ("casing_1", &parts.casing_1.mesh, Some(Carrier::Casing1)),
             ("casing_2", &parts.casing_2.mesh, Some(Carrier::Casing2)),
@@ -252,9 +265,23 @@ impl<'a> ModuleScene<'a> {
         let mut pair_parts = Vec::new();
         for i in 0..meshes.len() {
             for j in i + 1..meshes.len() {
-                if let Some(inv) = relative_invariant(meshes[i].2, meshes[j].2) {
-                    pair_parts.push(((i, j), touching_parts(meshes[i].1, meshes[j].1, inv)?));
-                }
+                let Some(inv) = relative_invariant(meshes[i].2, meshes[j].2) else {
+                    continue;
+                };
+                let cut = match (carrier_axis(meshes[i].2), carrier_axis(meshes[j].2)) {
+                    // Both casings turn: within the sweep's range each
+                    // sweeps only part of a turn, which keeps their far
+                    // ends apart.
+                    (Some(ai), Some(aj)) => super::collision::touching_parts_in_range(
+                        meshes[i].1,
+                        meshes[j].1,
+                        inv,
+                        (ai, aj),
+                        max_deg.to_radians(),
+                    )?,
+                    _ => touching_parts(meshes[i].1, meshes[j].1, inv)?,
+                };
+                pair_parts.push(((i, j), cut));
             }
         }
         let rods = parts
@@ -288,6 +315,7 @@ impl<'a> ModuleScene<'a> {
             rods,
             horns,
             parts: pair_parts,
+            max_deg,
         })
     }
 
@@ -365,7 +393,14 @@ impl<'a> ModuleScene<'a> {
             Ok(b) => b,
             Err(c) => return Ok(Some(c)),
         };
-        let test = |i: usize, j: usize| match self.parts.iter().find(|(p, _)| *p == (i, j)) {
+        // The casings' pair is cut for poses in range only (the cross's
+        // pairs hold at every angle).
+        let in_range = pitch_deg.abs() <= self.max_deg && yaw_deg.abs() <= self.max_deg;
+        let test = |i: usize, j: usize| match self
+            .parts
+            .iter()
+            .find(|(p, _)| *p == (i, j) && (in_range || p.1 == 2))
+        {
             Some((_, Some((a, b)))) => PairTest::Parts(a, b),
             Some((_, None)) => PairTest::Apart,
             None => PairTest::Whole,
@@ -387,7 +422,7 @@ pub fn check_range_of_motion(
     parts: &ModuleParts,
     opts: &CheckOptions,
 ) -> Result<RangeOfMotion, CheckError> {
-    let scene = ModuleScene::new(parts)?;
+    let scene = ModuleScene::new(parts, opts.rom_sweep_max_deg)?;
     let neutral: Vec<Isometry3<f64>> = match scene.bodies(0.0, 0.0) {
         Ok(b) => b.iter().map(|b| b.iso).collect(),
         Err(_) => vec![
@@ -630,7 +665,7 @@ mod tests {
                 lightening: Some(lightening),
                 ..Default::default()
             });
-            let scene = ModuleScene::new(&p).unwrap();
+            let scene = ModuleScene::new(&p, 90.0).unwrap();
             let mut touching = 0;
             for k in -20..=20 {
                 for m in -20..=20 {
