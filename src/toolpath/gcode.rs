@@ -28,17 +28,19 @@ pub struct ProgramHeader<'a> {
     pub safe_z: f64,
 }
 
+/// `v` to 0.1 µm, as the program writes every number: rounded once to an
+/// integer count of 1e-4 mm and printed from it (the exact decimal
+/// formatter of `{:.4}` took a tenth of the toolpath stage), so "-0.0000"
+/// cannot occur and equal inputs print equally.
 fn num(v: f64) -> String {
-    let s = format!("{v:.4}");
-    // "-0.0000" → "0.0000" so equal inputs print equally.
-    if s.trim_start_matches('-')
-        .chars()
-        .all(|c| c == '0' || c == '.')
-    {
-        "0.0000".into()
-    } else {
-        s
+    // 1e-4 mm steps fit an i64 far beyond any machine's travel.
+    if !v.is_finite() || v.abs() > 1e12 {
+        return format!("{v}");
     }
+    let steps = (v * 1e4).round() as i64;
+    let sign = if steps < 0 { "-" } else { "" };
+    let a = steps.unsigned_abs();
+    format!("{sign}{}.{:04}", a / 10_000, a % 10_000)
 }
 
 /// The program text for `ops`, in the order given.
@@ -227,7 +229,23 @@ pub fn segments(from: [f64; 3], moves: &[Move]) -> Vec<Segment> {
 
 #[cfg(test)]
 mod tests {
-    use super::read_program;
+    use super::{num, read_program};
+
+    #[test]
+    fn numbers_print_to_a_tenth_of_a_micrometre_with_no_negative_zero() {
+        for (v, want) in [
+            (0.0, "0.0000"),
+            (-0.00004, "0.0000"),
+            (0.00004, "0.0000"),
+            (1.23456, "1.2346"),
+            (-2.5, "-2.5000"),
+            (-0.0123, "-0.0123"),
+            (106.84270001, "106.8427"),
+            (-17.4, "-17.4000"),
+        ] {
+            assert_eq!(num(v), want, "{v}");
+        }
+    }
 
     #[test]
     fn each_operation_is_its_own_group_even_on_the_same_tool() {

@@ -9,8 +9,8 @@ use super::path::{CellMask, ClSurface, Clearance, Operation, OperationKind};
 use super::raster::{passes_operation, raster_rows};
 use super::reach::{dilate, left_mask, reachable_surface};
 use super::roughing::{roughing, RoughingPlan};
-use super::time_estimate::path_time;
 use super::simulate::{cut, Segment};
+use super::time_estimate::path_time;
 use super::verify::{compare, simulate_operations_from, simulate_program, Verification};
 use super::waterline::{waterlines, ClGrid};
 use super::{PieceToMachine, ToolpathError, ToolpathOptions};
@@ -286,7 +286,7 @@ pub fn plan_piece(
         let rows = keep(raster_rows(&cl, wlo, whi, step * half, sample));
         let wl_grid = ClGrid::sample(&cl, wlo, whi, opts.grid_mm);
         let walls = keep(waterlines(&cl, &wl_grid, step * half));
-        let reached = reachable_surface(&grid, tool, &cl);
+        let reached = reachable_surface(&grid, tool, &cl, within.map(|z| z.cells.as_slice()));
         let mut v = vec![passes_operation(kind[0], tool, &cl, &rows, clear)];
         if !walls.is_empty() {
             v.push(passes_operation(kind[1], tool, &cl, &walls, clear));
@@ -364,7 +364,12 @@ pub fn plan_piece(
             // What this tool's plunges leave is what the next tool sees
             // (cut in memory here; the whole program is simulated from its
             // text below).
-            cut(&mut sim, tool, &segments(&op.moves, clear.safe_z), &mut scratch_log);
+            cut(
+                &mut sim,
+                tool,
+                &segments(&op.moves, clear.safe_z),
+                &mut scratch_log,
+            );
             plunge_ops.push(op);
         }
     }

@@ -10,8 +10,15 @@ use super::height_grid::HeightGrid;
 use super::path::ClSurface;
 use rayon::prelude::*;
 
-/// The ideal machined surface of `tool` over `grid`'s cells.
-pub fn reachable_surface(grid: &HeightGrid, tool: &Tool, cl: &ClSurface) -> HeightGrid {
+/// The ideal machined surface of `tool` over `grid`'s cells. With `only`,
+/// the surface is worked out on those cells alone (a further setup's zone)
+/// and elsewhere is the cutter-location height itself.
+pub fn reachable_surface(
+    grid: &HeightGrid,
+    tool: &Tool,
+    cl: &ClSurface,
+    only: Option<&[bool]>,
+) -> HeightGrid {
     let mut clg = grid.clone();
     // Rows on the available cores: every cell is computed on its own, so
     // the result does not depend on the split.
@@ -43,6 +50,11 @@ pub fn reachable_surface(grid: &HeightGrid, tool: &Tool, cl: &ClSurface) -> Heig
         .for_each(|(j, row)| {
             let j = j as i64;
             for (i, z) in row.iter_mut().enumerate() {
+                let cell = j as usize * grid.nx + i;
+                if only.is_some_and(|m| !m[cell]) {
+                    *z = clg.z[cell];
+                    continue;
+                }
                 let i = i as i64;
                 let mut m = f64::INFINITY;
                 for &(di, dj, b) in &disc {
