@@ -77,12 +77,15 @@ fn f(v: &Value) -> f64 {
     v.as_f64().unwrap()
 }
 
-#[test]
-fn welded_base_reproduces_the_models_advance_and_rms_torques() {
-    let dir = gait("welded", &["--no-stability"]);
-    let sim = simulate(&dir, &["--weld-base"]);
+/// Checks a welded replay against the model: the advance within 2 %, and
+/// the RMS torque of every joint carrying a tenth of its step's largest RMS
+/// or more within `worst` of the model's, their relative errors within
+/// `rms` as an RMS over those joints and all steps; the welded base stays
+/// on the floor. Returns (worst, RMS) relative error for the messages.
+fn assert_welded_matches_the_model(sim: &Value, worst: f64, rms: f64) -> (f64, f64) {
     let ratio = f(&sim["advance_ratio"]);
     assert!((ratio - 1.0).abs() < 0.02, "advance ratio {ratio}");
+    let mut errors = Vec::new();
     for s in sim["steps"].as_array().unwrap() {
         let simulated: Vec<f64> = s["rms_torque_nm"]
             .as_array()
@@ -100,17 +103,50 @@ fn welded_base_reproduces_the_models_advance_and_rms_torques() {
         for (j, (a, b)) in simulated.iter().zip(&model).enumerate() {
             // Joints carrying a tenth of the step's largest RMS or more.
             if *b >= 0.1 * largest {
+                let e = (a - b) / b;
                 assert!(
-                    (a - b).abs() <= 0.2 * b,
+                    e.abs() <= worst,
                     "step {} joint {}: simulated RMS {a} N·m, model {b} N·m",
                     s["step"],
                     j + 1
                 );
+                errors.push(e);
             }
         }
         assert!(f(&s["base_lift_m"]) < 2e-3, "welded base moved: {s}");
     }
+    assert!(!errors.is_empty());
+    let largest = errors.iter().fold(0.0f64, |m, e| m.max(e.abs()));
+    let spread = (errors.iter().map(|e| e * e).sum::<f64>() / errors.len() as f64).sqrt();
+    assert!(
+        spread <= rms,
+        "RMS torque errors: {spread} as an RMS over {} joints (worst {largest})",
+        errors.len()
+    );
+    (largest, spread)
 }
+
+#[test]
+fn welded_base_reproduces_the_models_advance_and_rms_torques() {
+    // Measured: advance 0.9998 of the model's, RMS torques within 15 %
+    // (worst joint) and 5.8 % (RMS over the joints and steps).
+    let dir = gait("welded", &["--no-stability"]);
+    let sim = simulate(&dir, &["--weld-base"]);
+    assert_welded_matches_the_model(&sim, 0.2, 0.1);
+}
+
+#[test]
+fn a_stable_gait_with_its_base_welded_makes_the_models_advance_and_torques() {
+    // The stable 11-link gait of the free-base test below, welded:
+    // measured advance 0.9995, RMS torques within 17 % (worst joint: the
+    // last driven joint of the tail-side steps) and 6.1 % (RMS).
+    let dir = gait("stable_welded", STABLE);
+    let sim = simulate(&dir, &["--weld-base"]);
+    assert_welded_matches_the_model(&sim, 0.2, 0.1);
+}
+
+/// An 11-link gait at 30° with a 60° joint range, stable by the model.
+const STABLE: &[&str] = &["--links", "11", "--gait-angle", "30", "--joint-range", "60"];
 
 #[test]
 fn reference_cycle_without_stability_tips_its_base_and_falls_short() {
@@ -130,28 +166,23 @@ fn reference_cycle_without_stability_tips_its_base_and_falls_short() {
 
 #[test]
 fn a_gait_the_model_calls_stable_keeps_its_base_down_and_walks() {
-    let dir = gait(
-        "stable",
-        &["--links", "11", "--gait-angle", "30", "--joint-range", "60"],
-    );
+    let dir = gait("stable", STABLE);
     let doc: Value =
         serde_json::from_slice(&std::fs::read(dir.join("gait.json")).unwrap()).unwrap();
     assert_eq!(doc["feasible"], true, "the model calls it stable");
     let sim = simulate(&dir, &[]);
     let l = 0.14;
-    // Every base stays within a few millimetres of the floor (the
+    // Every base stays within 1 % of l of the floor (measured 0.15 mm; the
     // unstable reference lifts by 4-9 cm) ...
     assert!(
-        f(&sim["max_base_lift_m"]) < 0.06 * l,
+        f(&sim["max_base_lift_m"]) < 0.01 * l,
         "max base lift {}",
         sim["max_base_lift_m"]
     );
-    // ... and the robot makes its predicted advance. Measured: 1.11-1.14
-    // of 2 l (1 - cos α) (every base creeps forward by 0.1-1 mm a step in
-    // the simulation; see the issue-7 note), so the band is 15 %, not the
-    // issue's 10 %.
+    // ... and the robot makes its predicted advance, within the issue's
+    // 10 %: measured 1.003 of 2 l (1 - cos α).
     let ratio = f(&sim["advance_ratio"]);
-    assert!((ratio - 1.0).abs() < 0.15, "advance ratio {ratio}");
+    assert!((ratio - 1.0).abs() < 0.1, "advance ratio {ratio}");
 }
 
 /// The two-link tent (`--bump 2`) at 30° with a 60° joint range (its peak
@@ -169,15 +200,15 @@ fn a_tent_gait_the_model_calls_stable_keeps_its_base_down_and_walks() {
     assert_eq!(doc["model"]["bump_links"], 2);
     let sim = simulate(&dir, &[]);
     let l = 0.14;
+    // Measured 0.03 mm.
     assert!(
-        f(&sim["max_base_lift_m"]) < 0.06 * l,
+        f(&sim["max_base_lift_m"]) < 0.01 * l,
         "max base lift {}",
         sim["max_base_lift_m"]
     );
-    // Measured 1.12 of 2 l (1 − cos α), the creep of the stable reference
-    // gait above; the same 15 % band.
+    // Measured 1.006 of 2 l (1 − cos α); the issue's 10 %.
     let ratio = f(&sim["advance_ratio"]);
-    assert!((ratio - 1.0).abs() < 0.15, "advance ratio {ratio}");
+    assert!((ratio - 1.0).abs() < 0.1, "advance ratio {ratio}");
 }
 
 #[test]

@@ -18,13 +18,26 @@ reads `modgen gait --json` (the model block and each step's joint maps) and
 the `--csv` time series, runs the cycle and prints one JSON document of
 measurements (see `simulate`).
 
-Choices, all visible in `SimOptions` and `model_xml`:
-- Geometry: link i (1 = head) is a capsule from its front joint to its rear
-  joint along +X (the tail is at +X, the robot walks towards -X), radius
-  `radius_frac` x l, so a flat link touches the floor under both its joints;
-  the mass sits at the link's centre of mass (from the front joint
-  l - com_from_rear) with the pitch inertia izz about it. Links collide with
-  the floor only (contype/conaffinity), never with each other.
+Choices, all visible in `SimOptions` and `model_xml`, each with the
+measurement that fixed it (the 11-link 30 deg stable gait and the 8-link
+tent of tests/gait_sim.rs, base free unless said):
+- Geometry: link i (1 = head) is a box from its front joint to its rear
+  joint along +X (the tail is at +X, the robot walks towards -X), half
+  thickness `half_thickness_frac` x l, whose bottom face runs through the
+  joint axes: a link touches the floor at its two bottom edges, which lie
+  on its joint axes, as the model's links (lines through the joints) do.
+  A capsule around the joint line (the earlier choice) puts the contact a
+  radius below the joint, on a sphere that turns with the link: a link
+  rotating about a joint resting on the floor (the first moving link at
+  the base joint, the tip link at its sliding joint) skids that sphere on
+  the floor at omega r, and Coulomb friction mu N acts there, a force the
+  model's pin joint does not have. It pushed every head-side base forward
+  by 0.03-1.0 mm a step (1.14 of the predicted advance); with the box the
+  head-side bases stay within 0.02 mm.
+  The mass sits at the link's centre of mass (from the front joint
+  l - com_from_rear) on the joint line, with the pitch inertia izz about
+  it. Links collide with the floor only (contype/conaffinity), never with
+  each other.
 - Joints: link 1 has a planar root (slide X, slide Z, hinge about -Y);
   joint g between links g and g + 1 is a hinge about -Y at link g's rear
   end, so its angle is the model's relative angle theta_g (link g + 1's
@@ -32,9 +45,19 @@ Choices, all visible in `SimOptions` and `model_xml`:
   sign convention as the model's global joints.
 - Contact: floor and links both get friction mu; MuJoCo combines a pair by
   the element-wise maximum, so the pair's coefficient is mu. Elliptic
-  friction cones (exact Coulomb in the plane), condim 3, a stiff contact
-  (solref time constant `contact_timeconst_s`, critically damped) and
-  `noslip_iterations` so that a static contact does not creep.
+  friction cones (exact Coulomb in the plane), condim 3, and
+  `noslip_iterations` so that a static contact does not creep (neither
+  noslip 0-30 nor impratio 1-100 changed the advance by more than 0.001).
+  The contact is stiff: solref time constant `contact_timeconst_s` =
+  5e-4 s, critically damped. A tip or flat group pushed ahead of the
+  moving part (the tail-side, mirrored steps) chatters on a compliant
+  contact (at 2e-3 s the pushed group of step 7 was off the floor half of
+  the time, force peaks 8x its mean), and the base walks forward under the
+  chatter although its mean friction demand is a tenth of mu: 0.3-1.2 mm
+  a tail-side step at 2e-3 s (1.07 of the advance with the box, 1.02 at
+  1e-3 s), under 0.2 mm at 5e-4 s (1.003). A softer contact (1e-2 s) made
+  it 1.47. The welds of `weld_base` use the same solref (the default
+  0.02 s let a welded base rise 0.4-2.4 mm).
 - Control: every joint has a torque motor. A driven joint of the current
   step gets tau = kp (theta_ref - theta) + kd (theta_dot_ref - theta_dot)
   with the reference interpolated from the CSV's angle and rate columns by
@@ -42,9 +65,18 @@ Choices, all visible in `SimOptions` and `model_xml`:
   knots fall on the CSV samples); a passive joint gets zero torque; every
   other joint (the base's, the flat group's) is held by the same PD law at
   the angle it has in the gait's boundary table. kp = `kp_per_mgl` m g l
-  per rad, kd from critical damping of one link about its end.
-- Time: `timestep_s` with the semi-implicit Euler integrator; the chain
-  settles flat for `settle_s` first.
+  per rad, kd from critical damping of one link about its end. kp is
+  10000 m g l: at 1000 m g l the tracking lags by up to 17 mrad, the
+  held base joints bend under the moment at the base joint (a base's
+  middle joints rose 1 mm) and the mirrored M2 step's RMS torques came
+  out 1.5-2.2x the model's; at 10000 the lag is under 1.5 mrad and the
+  welded RMS torques agree within 6 % as an RMS over the joints and steps
+  (worst joint 15-19 %: the last driven joint of the tail-side steps). The
+  damping ratio (0.5-3) and damping on the passive joints changed
+  nothing or moved the mean contact forces off the model's.
+- Time: `timestep_s` = 1e-4 s (five steps per contact time constant)
+  with MuJoCo's implicitfast integrator (the servo damping is integrated
+  implicitly); the chain settles flat for `settle_s` first.
 """
 from __future__ import annotations
 
@@ -82,12 +114,12 @@ class SimOptions:
     """Every choice of the simulation (see the module docstring)."""
 
     mu: float = 0.4
-    timestep_s: float = 2e-4
-    radius_frac: float = 0.02
-    contact_timeconst_s: float = 2e-3
+    timestep_s: float = 1e-4
+    half_thickness_frac: float = 0.02
+    contact_timeconst_s: float = 5e-4
     noslip_iterations: int = 5
     impratio: float = 10.0
-    kp_per_mgl: float = 1000.0
+    kp_per_mgl: float = 10000.0
     damping_ratio: float = 1.0
     settle_s: float = 0.2
     weld_base: bool = False
@@ -194,7 +226,7 @@ def hermite(t: np.ndarray, ts: np.ndarray, y: np.ndarray, yd: np.ndarray) -> tup
 
 def model_xml(link: Link, links: int, opts: SimOptions) -> str:
     """The MJCF of the chain lying flat on the floor (see the module docstring)."""
-    l, r = link.length_m, opts.radius_frac * link.length_m
+    l, h = link.length_m, opts.half_thickness_frac * link.length_m
     # Transverse inertias only need to be valid (the motion is planar).
     i_small = link.izz_kg_m2 / 10
     com = link.com_from_front_m()
@@ -209,17 +241,22 @@ def model_xml(link: Link, links: int, opts: SimOptions) -> str:
             if i == 1
             else f'<joint name="j{i - 1}" type="hinge" axis="0 -1 0"/>'
         )
-        pos = f"0 0 {r}" if i == 1 else f"{l} 0 0"
+        pos = "0 0 0" if i == 1 else f"{l} 0 0"
         inner = body(i + 1) if i < links else ""
+        # A box whose bottom face runs through the joint axes: its bottom
+        # edges at x = 0 and x = l are the link's two contact points, on the
+        # joint axes themselves (see the module docstring).
         return (
             f'<body name="link{i}" pos="{pos}">{joint}'
             f'<inertial pos="{com} 0 0" mass="{link.mass_kg}" diaginertia="{i_small} {link.izz_kg_m2} {link.izz_kg_m2}"/>'
-            f'<geom type="capsule" fromto="0 0 0 {l} 0 0" size="{r}" contype="1" conaffinity="0" '
+            f'<geom type="box" pos="{l / 2} 0 {h}" size="{l / 2} {h} {h}" contype="1" conaffinity="0" '
             f'condim="3" friction="{friction}" solref="{solref}"/>'
             f"{inner}</body>"
         )
 
-    welds = "".join(f'<weld name="weld{i}" body1="world" body2="link{i}" active="false"/>' for i in range(1, links + 1))
+    welds = "".join(
+        f'<weld name="weld{i}" body1="world" body2="link{i}" active="false" solref="{solref}"/>' for i in range(1, links + 1)
+    )
     kp, kv = pd_gains(link, opts)
     # One position servo per joint (kp, with its damping kv integrated
     # implicitly) and one torque motor carrying the rate feed-forward kv
@@ -263,8 +300,10 @@ class ChainState:
         self.qvel = np.array([model.jnt_dofadr[model.joint(f"j{g}").id] for g in range(1, links)])
         self.body = np.array([model.body(f"link{i}").id for i in range(1, links + 1)])
         geom = model.body_geomadr[self.body[0]]
-        self.radius = float(model.geom_size[geom][0])
-        self.length = float(model.geom_size[geom][1]) * 2
+        # The joints rest on the floor (the boxes' bottom faces run through
+        # them), so their resting height is zero.
+        self.resting_height = 0.0
+        self.length = float(model.geom_size[geom][0]) * 2
 
     def joint_angles(self, data: mujoco.MjData) -> np.ndarray:
         """Relative joint angles theta_1 .. theta_(N-1), rad."""
@@ -353,7 +392,7 @@ def track_step(
         if k % record_every == 0 or k == steps - 1:
             if len(watch):
                 f, r = chain.link_ends(data, watch)
-                lift = max(lift, float(max(f[:, 1].max(), r[:, 1].max())) - chain.radius)
+                lift = max(lift, float(max(f[:, 1].max(), r[:, 1].max())) - chain.resting_height)
                 slip = max(slip, float(np.abs(f[:, 0] - start_f[:, 0]).max()), float(np.abs(r[:, 0] - start_r[:, 0]).max()))
             err = max(err, float(np.abs(chain.joint_angles(data)[driven] - target[k, driven]).max(initial=0.0)))
     return {
