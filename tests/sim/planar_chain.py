@@ -71,8 +71,16 @@ tent of tests/gait_sim.rs, base free unless said):
   middle joints rose 1 mm) and the mirrored M2 step's RMS torques came
   out 1.5-2.2x the model's; at 10000 the lag is under 1.5 mrad and the
   welded RMS torques agree within 6 % as an RMS over the joints and steps
-  (worst joint 15-19 %: the last driven joint of the tail-side steps). The
-  damping ratio (0.5-3) and damping on the passive joints changed
+  (worst joint 15-19 %: the last driven joint of the tail-side steps).
+  That residual is not the servo's: it sits where the sliding tip or
+  group reverses (step 8 of the stable gait at t = 0.30 s, step 9 at
+  0.35-0.65 s). The model switches the Coulomb force to the new direction
+  at the sample where the velocity changes sign (+0.085 to -0.149 N from
+  t = 0.25 to 0.30 s in step 8, the normal force 0.21 to 0.37 N); the simulated tip sticks for
+  about 10 ms and then slides, and at small speeds sticks and slips, so
+  the torques differ there and agree within a few per cent elsewhere
+  (step 7 joint 3: within 0.0035 N m at every sample from 0.05 to
+  0.95 s). The damping ratio (0.5-3) and damping on the passive joints changed
   nothing or moved the mean contact forces off the model's.
 - Time: `timestep_s` = 1e-4 s (five steps per contact time constant)
   with MuJoCo's implicitfast integrator (the servo damping is integrated
