@@ -234,3 +234,26 @@ fn every_valid_design_runs_every_stage_to_watertight_solids_numbers_and_accepted
         "only {resolved} of {drawn} random designs resolved: the valid design space shrank"
     );
 }
+
+/// A design the random search drew that broke stage 2: boolmesh left a
+/// cap (three collinear vertices, 1.7e-16 mm2) in the left side slide,
+/// which no solid may keep. Caps are now flipped away after each boolean.
+#[test]
+fn a_design_whose_side_slide_came_out_with_a_cap_runs_every_stage() {
+    common::require_tool("rs274");
+    let input = DesignInput {
+        servo: Some("hs55".into()),
+        battery: Some("lipo-2s-145".into()),
+        material: Some("smooth-cast-325".into()),
+        modules: Some(8),
+        component_clearance_mm: Some(2.528016822838179),
+        wall_mm: Some(1.9109610211321766),
+        cutter_diameter_mm: Some(1.9010069108336456),
+        joint_gap_mm: Some(1.3392938696390932),
+        pin_diameter_mm: Some(1.6039094765795063),
+        joint_range_deg: Some(69.55100681549307),
+        max_width_mm: Some(91.83857084620323),
+        ..Default::default()
+    };
+    assert_eq!(whole_build(&input), Ok(true));
+}

@@ -29,7 +29,9 @@ fn apply(a: &Mesh, b: &Mesh, op: OpType, name: &'static str) -> Result<Mesh, Geo
     let (ma, mb) = (to_manifold(a, name)?, to_manifold(b, name)?);
     let out = compute_boolean(&ma, &mb, op)
         .map_err(|reason| GeometryError::Boolean { op: name, reason })?;
-    let mesh = from_manifold(&out);
+    // boolmesh can leave a split vertex a hair off its face (a cap: three
+    // collinear vertices, area ~1e-16 mm2), which no solid may keep.
+    let mesh = super::repair::without_caps(&from_manifold(&out));
     #[cfg(feature = "boolean-trace")]
     trace::push(name, a, b, start.elapsed().as_secs_f64());
     if mesh.is_empty() {

@@ -19,6 +19,7 @@ mod columns;
 mod error;
 mod mesh;
 mod primitives;
+mod repair;
 mod validate;
 
 #[cfg(feature = "boolean-trace")]
