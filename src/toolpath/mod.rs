@@ -1,14 +1,23 @@
 //! Toolpaths: CNC programs that cut each mold piece from tooling board on a
 //! 3-axis mill, verified by simulating them on a height-field stock.
 //!
-//! For each piece, seen from its machining side (+z towards the spindle):
+//! For each setup of each piece, seen from that setup's side (+z towards
+//! the spindle):
 //! 1. **roughing** ([`roughing`]): z-levels with the largest flat cutter
 //!    that reaches the cavity, leaving the table's stock to leave;
 //! 2. **finishing** ([`raster`], [`waterline`]): a drop-cutter raster with
 //!    the largest ball that reaches, stepover set by the scallop height, and
 //!    constant-z contours on the walls steeper than 45°;
 //! 3. **rest** ([`reach`]): the same with the smallest ball, only where the
-//!    finishing ball cannot reach.
+//!    finishing ball cannot reach;
+//! 4. **rest plunges**: the program is simulated, and every cell it left
+//!    that the reach model says a ball reaches gets that ball plunged where
+//!    the model's minimum is taken (a bore barely wider than the ball).
+//!
+//! A piece no single side serves ([`from_molds`]) is cut first from its
+//! parting face and then from the sides that see the rest; a further
+//! setup works only over the footprint of the faces it must form, down to
+//! a little past the lowest of them, and is verified there.
 //!
 //! Heights come from an exact drop-cutter against the triangle mesh
 //! ([`drop_cutter`]); the program ([`gcode`]) is read back and simulated
