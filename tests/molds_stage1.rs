@@ -7,6 +7,7 @@
 use modgen::catalog::load_builtin;
 use modgen::design::{resolve, DesignInput};
 use modgen::geometry::check_solid;
+use modgen::molds::solids::DRILLED_FACET_MM;
 use modgen::molds::{build_molds, MoldOptions, MoldStage, PieceKind};
 use modgen::parts::build_module;
 use std::process::Command;
@@ -122,8 +123,10 @@ fn every_piece_is_closed_and_the_pieces_and_cavity_tile_the_block() {
 
 /// The overmold holds both casings as inserts (clipped to its block) and
 /// its cavity is the cross plus the sprue and vents: the openings' volume
-/// is the rest, no more than their cylinders (polygons inside the circle)
-/// and not far under.
+/// is the rest, no more than their cylinders (polygons inside the circle;
+/// a drilled opening's polygon is round its drill's circle, its corners at
+/// most `DRILLED_FACET_MM` out, so its area at most (1 + 2 t / r) times
+/// the circle's) and not far under.
 fn stage2_holds_the_casings_and_casts_the_cross(servo: &str, m: &modgen::molds::Mold) {
     assert_eq!(m.inserts.len(), 2, "{servo}: both casings are inserts");
     assert!(m.insert_volume_m3 > 0.0, "{servo}");
@@ -132,9 +135,19 @@ fn stage2_holds_the_casings_and_casts_the_cross(servo: &str, m: &modgen::molds::
         .iter()
         .map(|o| std::f64::consts::PI * 0.25 * o.diameter_mm.powi(2) * o.length_mm)
         .sum();
+    let most_mm3: f64 = openings
+        .iter()
+        .map(|o| {
+            let circle = std::f64::consts::PI * 0.25 * o.diameter_mm.powi(2) * o.length_mm;
+            match o.drill {
+                Some(_) => circle * (1.0 + 2.0 * DRILLED_FACET_MM / (0.5 * o.diameter_mm)),
+                None => circle,
+            }
+        })
+        .sum();
     let extra_mm3 = (m.casting_volume_m3 - m.part_volume_m3) * 1e9;
     assert!(
-        extra_mm3 <= circles_mm3 * 1.0001 && extra_mm3 >= 0.9 * circles_mm3,
+        extra_mm3 <= most_mm3 * 1.0001 && extra_mm3 >= 0.9 * circles_mm3,
         "{servo}: cavity - cross = {extra_mm3} mm3, openings' cylinders {circles_mm3} mm3"
     );
     // The sprue enters the cross at its top.

@@ -289,7 +289,7 @@ impl Entry for Cutter {
                 &self.name,
                 "shape",
                 &self.shape,
-                "flat or ball",
+                "flat, ball or drill",
             ));
         }
         for (field, v) in [

@@ -391,7 +391,8 @@ pub struct Catalog {
     pub machining: BTreeMap<String, Machining>,
 }
 
-/// A mold cutter (end mill).
+/// A mold cutter: an end mill, or a twist drill for the holes narrower
+/// than the smallest end mill (a mold's vents and sprue).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Cutter {
@@ -399,7 +400,8 @@ pub struct Cutter {
     pub name: String,
     /// What it is, as sold.
     pub model: String,
-    /// `flat` (square end) or `ball`.
+    /// `flat` (square end), `ball`, or `drill` (a twist drill: cuts only a
+    /// round hole along its axis).
     pub shape: String,
     /// Cutting diameter, mm.
     pub diameter_mm: f64,
@@ -418,7 +420,14 @@ pub struct Cutter {
 }
 
 /// The allowed values of [`Cutter::shape`].
-pub const CUTTER_SHAPES: &[&str] = &["flat", "ball"];
+pub const CUTTER_SHAPES: &[&str] = &["flat", "ball", "drill"];
+
+impl Cutter {
+    /// Whether the cutter is an end mill (forms surfaces), not a drill.
+    pub fn is_end_mill(&self) -> bool {
+        self.shape != "drill"
+    }
+}
 
 /// How a stock material is cut: speeds, feeds and engagements.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

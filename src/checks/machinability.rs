@@ -516,56 +516,40 @@ struct Reach {
     reach_mm: f64,
 }
 
-/// Area of `hf` that neither a flat nor a ball end mill of
-/// `cutter_diameter_mm` reaching `reach_mm` cuts to within
-/// [`LEFT_TOLERANCE_MM`], mm², and the centre of the deepest such cell
-/// (x, y, height), counting only the cells whose centres lie in the (x, y)
-/// box `inside` (the piece: the field's margin round it forms nothing, and
-/// round a block taller than the reach it would read as out of reach).
-/// The same analysis as the design check, for a surface given directly (a
-/// mold piece in its machining frame).
-pub fn unreached_area_mm2(
-    hf: &HeightField,
-    cutter_diameter_mm: f64,
-    reach_mm: f64,
-    inside: [[f64; 2]; 2],
-) -> (f64, Option<[f64; 3]>) {
-    let cutters: Vec<Reach> = [false, true]
-        .into_iter()
-        .map(|ball| Reach {
-            name: String::new(),
-            diameter_mm: cutter_diameter_mm,
-            ball,
-            reach_mm,
-        })
+/// What the better of a flat and a ball end mill of one diameter and reach
+/// cuts on a height field, per cell (the same analysis as the design
+/// check, for a surface given directly: a mold piece in a machining frame).
+#[derive(Debug, Clone)]
+pub struct CutField {
+    /// Cut to within [`LEFT_TOLERANCE_MM`] and within the reach.
+    pub reached: Vec<bool>,
+    /// The lowest height the cutters cut to, mm: the material top where
+    /// they reach it; above it by the rest material where neither fits,
+    /// and no lower than the reach below the field's top.
+    pub floor: Vec<f64>,
+    /// Depth of the material top below the field's top, mm.
+    pub depth: Vec<f64>,
+}
+
+/// The cut of a flat and a ball end mill of `cutter_diameter_mm` reaching
+/// `reach_mm` on `hf` (fitted one cell under and cut one cell over, as
+/// [`unreachable_regions`]).
+pub fn cut_field(hf: &HeightField, cutter_diameter_mm: f64, reach_mm: f64) -> CutField {
+    let top = hf.height.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let r = 0.5 * cutter_diameter_mm;
+    let (flat, ball) = rest_material_by_shape(hf, r - hf.cell, r + hf.cell);
+    let depth: Vec<f64> = hf.height.iter().map(|h| top - h).collect();
+    let reached = (0..depth.len())
+        .map(|k| flat[k].min(ball[k]) <= LEFT_TOLERANCE_MM && depth[k] <= reach_mm)
         .collect();
-    let (reached, depth) = reached_cells(hf, &cutters);
-    let mut area = 0.0;
-    let mut worst: Option<(f64, usize)> = None;
-    for k in 0..depth.len() {
-        let (x, y) = (
-            hf.x0 + (k % hf.nx) as f64 * hf.cell,
-            hf.y0 + (k / hf.nx) as f64 * hf.cell,
-        );
-        let [lo, hi] = inside;
-        let outside = x < lo[0] || y < lo[1] || x > hi[0] || y > hi[1];
-        if outside || reached.iter().any(|r| r[k]) {
-            continue;
-        }
-        area += hf.cell * hf.cell;
-        if worst.is_none_or(|(d, _)| depth[k] > d) {
-            worst = Some((depth[k], k));
-        }
+    let floor = (0..depth.len())
+        .map(|k| (hf.height[k] + flat[k].min(ball[k])).max(top - reach_mm))
+        .collect();
+    CutField {
+        reached,
+        floor,
+        depth,
     }
-    let at = worst.map(|(_, k)| {
-        let (i, j) = (k % hf.nx, k / hf.nx);
-        [
-            hf.x0 + i as f64 * hf.cell,
-            hf.y0 + j as f64 * hf.cell,
-            hf.height[k],
-        ]
-    });
-    (area, at)
 }
 
 /// Per cutter, per cell: does the cutter reach the cell (leaves no more
@@ -617,9 +601,11 @@ pub fn check_machinability(
     cutter_diameter_mm: f64,
     opts: &CheckOptions,
 ) -> Vec<MachinabilityReport> {
+    // Drills bore round holes along their axis; they form no cavity face.
     let mut cutters: Vec<Reach> = opts
         .cutters
         .iter()
+        .filter(|c| c.is_end_mill())
         .map(|c| Reach {
             name: c.name.clone(),
             diameter_mm: c.diameter_mm,

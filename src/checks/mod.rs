@@ -176,10 +176,15 @@ impl Default for CheckOptions {
 }
 
 impl CheckOptions {
-    /// The longest reach below the holder among the shop's cutters, mm (0
-    /// with none): what the molds stage's reach check grants a cutter.
+    /// The longest reach below the holder among the shop's end mills, mm
+    /// (0 with none): what the molds stage's reach check grants a cutter.
+    /// Drills are left out: they only bore round holes along their axis.
     pub fn longest_reach_mm(&self) -> f64 {
-        self.cutters.iter().map(|c| c.reach_mm).fold(0.0, f64::max)
+        self.cutters
+            .iter()
+            .filter(|c| c.is_end_mill())
+            .map(|c| c.reach_mm)
+            .fold(0.0, f64::max)
     }
 
     /// Rejects values out of range, naming the option, its value and what is

@@ -7,7 +7,9 @@
 //! an undercut the moldability check did not declare.
 
 use super::{Mold, MoldOptions, MoldPiece, PieceKind};
-use crate::checks::machinability::{mold_height_field, unreached_area_mm2, MoldHalf};
+use crate::checks::machinability::{
+    cut_field, mold_height_field, CutField, HeightField, MoldHalf, LEFT_TOLERANCE_MM,
+};
 use crate::checks::moldability::undercut_faces;
 use crate::checks::raycast::TriangleSoup;
 use crate::checks::walls::inside;
@@ -37,7 +39,7 @@ pub fn mold_checks(
         out.push(demold(mold, p));
         if let Some(side) = &p.machining_side {
             let up = Vector3::from(side.up);
-            out.push(reach(p, &up, cutter_mm, opts));
+            out.push(reach(mold, p, cutter_mm, opts));
             out.push(wall(p, &up, cutter_mm));
         }
     }
@@ -277,50 +279,223 @@ fn swept_contact(
     (area, worst.map(|(_, c)| c))
 }
 
-/// The piece turned so `up` points at the spindle.
-fn in_machining_frame(mesh: &Mesh, up: &Vector3<f64>) -> Mesh {
-    let rot = Rotation3::rotation_between(up, &Vector3::z())
-        .unwrap_or_else(|| Rotation3::from_axis_angle(&Vector3::x_axis(), std::f64::consts::PI));
-    Mesh::new(
-        mesh.vertices
-            .iter()
-            .map(|v| rot * v)
-            .collect::<Vec<Point3<f64>>>(),
-        mesh.triangles.clone(),
-    )
+/// The rotation that turns `up` to +z (the machining frame of a setup).
+fn machining_rotation(up: &Vector3<f64>) -> Rotation3<f64> {
+    Rotation3::rotation_between(up, &Vector3::z())
+        .unwrap_or_else(|| Rotation3::from_axis_angle(&Vector3::x_axis(), std::f64::consts::PI))
 }
 
-/// Area of the piece's cut surface the mold cutter cannot reach from its
-/// machining side.
-fn reach(piece: &MoldPiece, up: &Vector3<f64>, cutter_mm: f64, opts: &MoldOptions) -> CheckResult {
-    let m = in_machining_frame(&piece.mesh, up);
-    let base = m.aabb().map(|b| b.min.z).unwrap_or(0.0);
-    // The Top half's field is the negated upper surface; turned back it is
-    // the piece's upper surface, what the cutter sees.
-    // The field reaches a cutter and two cells past the piece on every side,
-    // so the cutter can run round the piece's outer walls (a grid ending at
-    // the piece would fence in the strip between a wall and its edge).
-    let around = cutter_mm + 2.0 * opts.machining_grid_mm;
-    // Columns off the piece stand at the stock's bottom: the Top field
-    // holds −plane there, and turned back that is `base`.
-    let mut hf = mold_height_field(&m, base, MoldHalf::Top, opts.machining_grid_mm, around);
-    for h in &mut hf.height {
-        *h = -*h;
+/// One setup of a piece: its machining frame, the piece's upper surface
+/// seen from the spindle and what the mold cutter cuts of it.
+struct SetupView {
+    face: String,
+    rot: Rotation3<f64>,
+    hf: HeightField,
+    cut: CutField,
+    /// The piece's (x, y) box in the machining frame.
+    inside: [[f64; 2]; 2],
+}
+
+impl SetupView {
+    fn new(
+        piece: &MoldPiece,
+        face: &str,
+        up: &Vector3<f64>,
+        cutter_mm: f64,
+        opts: &MoldOptions,
+    ) -> Self {
+        let rot = machining_rotation(up);
+        let m = Mesh::new(
+            piece
+                .mesh
+                .vertices
+                .iter()
+                .map(|v| rot * v)
+                .collect::<Vec<Point3<f64>>>(),
+            piece.mesh.triangles.clone(),
+        );
+        let b = m.aabb();
+        let base = b.as_ref().map_or(0.0, |b| b.min.z);
+        // The Top half's field is the negated upper surface; turned back it is
+        // the piece's upper surface, what the cutter sees. The field reaches
+        // a cutter and two cells past the piece on every side, so the cutter
+        // can run round the piece's outer walls (a grid ending at the piece
+        // would fence in the strip between a wall and its edge). Columns off
+        // the piece (and through it) stand at the stock's bottom: the Top
+        // field holds −plane there, and turned back that is `base`.
+        let around = cutter_mm + 2.0 * opts.machining_grid_mm;
+        let mut hf = mold_height_field(&m, base, MoldHalf::Top, opts.machining_grid_mm, around);
+        for h in &mut hf.height {
+            *h = -*h;
+        }
+        let cut = cut_field(&hf, cutter_mm, opts.cutter_reach_mm);
+        let inside = b.map_or([[0.0; 2]; 2], |b| [[b.min.x, b.min.y], [b.max.x, b.max.y]]);
+        SetupView {
+            face: face.into(),
+            rot,
+            hf,
+            cut,
+            inside,
+        }
     }
-    let inside = m
-        .aabb()
-        .map_or([[0.0; 2]; 2], |b| [[b.min.x, b.min.y], [b.max.x, b.max.y]]);
-    let (area, at) = unreached_area_mm2(&hf, cutter_mm, opts.cutter_reach_mm, inside);
-    let detail = match at {
-        Some(p) => format!(
-            "{area:.1} mm2 the {cutter_mm} mm flat and ball miss from {} (deepest at {:.1}, {:.1} in the machining frame)",
-            piece.machining_side.as_ref().map(|s| s.face.as_str()).unwrap_or("?"),
-            p[0],
-            p[1]
+
+    fn cell_centre(&self, k: usize) -> (f64, f64) {
+        let hf = &self.hf;
+        (
+            hf.x0 + (k % hf.nx) as f64 * hf.cell,
+            hf.y0 + (k / hf.nx) as f64 * hf.cell,
+        )
+    }
+
+    /// The cells on the piece this setup's cutters do not reach.
+    fn unreached(&self) -> impl Iterator<Item = usize> + '_ {
+        (0..self.hf.height.len()).filter(|&k| {
+            let (x, y) = self.cell_centre(k);
+            let [lo, hi] = self.inside;
+            let on_piece = x >= lo[0] && y >= lo[1] && x <= hi[0] && y <= hi[1];
+            on_piece && !self.cut.reached[k]
+        })
+    }
+
+    /// Whether this setup's cutters cut away the material at `p` (module
+    /// frame): it lies above the cut floor of its column, to within the
+    /// left tolerance. The nearest four cells are asked, so a point one
+    /// cell from a wall is not lost to the grid (the analysis errs towards
+    /// reachable by a cell, as the fit and cover radii do).
+    fn cuts_away(&self, p: &Point3<f64>) -> bool {
+        let q = self.rot * p;
+        let hf = &self.hf;
+        let (fi, fj) = ((q.x - hf.x0) / hf.cell, (q.y - hf.y0) / hf.cell);
+        let (i0, j0) = (fi.floor(), fj.floor());
+        [(0.0, 0.0), (1.0, 0.0), (0.0, 1.0), (1.0, 1.0)]
+            .iter()
+            .any(|(di, dj)| {
+                let (i, j) = (i0 + di, j0 + dj);
+                if i < 0.0 || j < 0.0 || i >= hf.nx as f64 || j >= hf.ny as f64 {
+                    return false;
+                }
+                let k = j as usize * hf.nx + i as usize;
+                q.z >= self.cut.floor[k] - LEFT_TOLERANCE_MM
+            })
+    }
+
+    /// Points (module frame) of the material this setup leaves at cell
+    /// `k`: its column from the target surface up to the cut floor, a
+    /// cell apart.
+    fn left_material(&self, k: usize) -> Vec<Point3<f64>> {
+        let (x, y) = self.cell_centre(k);
+        let (lo, hi) = (self.hf.height[k] + LEFT_TOLERANCE_MM, self.cut.floor[k]);
+        let n = ((hi - lo) / self.hf.cell).ceil().max(1.0) as usize;
+        let back = self.rot.inverse();
+        (0..=n)
+            .map(|i| back * Point3::new(x, y, lo + (hi - lo) * i as f64 / n as f64))
+            .collect()
+    }
+}
+
+/// A drilled opening as the reach check credits it: the cylinder its drill
+/// bores from the block's top face (+z) down past the cavity's crest.
+struct DrilledOpening {
+    x: f64,
+    y: f64,
+    radius: f64,
+    bottom_z: f64,
+}
+
+impl DrilledOpening {
+    /// Whether `p` lies in the bore (a cell of slack round the radius, for
+    /// the grid's columns).
+    fn holds(&self, p: &Point3<f64>, cell: f64) -> bool {
+        let r = self.radius + cell;
+        (p.x - self.x).powi(2) + (p.y - self.y).powi(2) <= r * r && p.z >= self.bottom_z
+    }
+}
+
+/// The openings of `mold` that `piece` has drilled: those with a catalog
+/// drill long enough for them, in a top half with a +z setup (where the
+/// toolpaths drill them).
+fn drilled_openings(mold: &Mold, piece: &MoldPiece, opts: &MoldOptions) -> Vec<DrilledOpening> {
+    let up_z = |s: &super::MachiningSide| s.up == [0.0, 0.0, 1.0];
+    let drills_from_top = piece.kind == PieceKind::Half
+        && piece.pull_direction == [0.0, 0.0, 1.0]
+        && piece
+            .machining_side
+            .iter()
+            .chain(&piece.further_setups)
+            .any(up_z);
+    if !drills_from_top {
+        return Vec::new();
+    }
+    std::iter::once(&mold.sprue)
+        .chain(&mold.vents)
+        .filter_map(|o| {
+            let name = o.drill.as_ref()?;
+            let d = opts.drills.iter().find(|d| &d.name == name)?;
+            // The drill's full diameter reaches the opening's start.
+            let bottom_z = o.start_z_mm;
+            (d.reach_mm >= piece.bbox_max_mm[2] - bottom_z).then_some(DrilledOpening {
+                x: o.at_mm[0],
+                y: o.at_mm[1],
+                radius: 0.5 * o.diameter_mm,
+                bottom_z,
+            })
+        })
+        .collect()
+}
+
+/// Area of the piece's surface the mold cutter reaches from none of its
+/// setups, mm²: every cell a setup's cutters miss (too narrow, or deeper
+/// than the reach) is credited when every point of the material left in
+/// the cell's column is cut away by another setup or lies in an opening
+/// the piece has drilled (a sprue through a block taller than the reach is
+/// cut half from each face; a vent narrower than the end mills is drilled).
+fn reach(mold: &Mold, piece: &MoldPiece, cutter_mm: f64, opts: &MoldOptions) -> CheckResult {
+    let drilled = drilled_openings(mold, piece, opts);
+    let views: Vec<SetupView> = piece
+        .machining_side
+        .iter()
+        .chain(&piece.further_setups)
+        .map(|s| SetupView::new(piece, &s.face, &Vector3::from(s.up), cutter_mm, opts))
+        .collect();
+    let cell_area = opts.machining_grid_mm * opts.machining_grid_mm;
+    let (mut missed, mut credited) = (0.0, 0.0);
+    let mut worst: Option<(f64, &str, [f64; 2])> = None;
+    for (s, v) in views.iter().enumerate() {
+        for k in v.unreached() {
+            missed += cell_area;
+            let left = v.left_material(k);
+            let cut_elsewhere = |p: &Point3<f64>| {
+                drilled.iter().any(|d| d.holds(p, opts.machining_grid_mm))
+                    || views
+                        .iter()
+                        .enumerate()
+                        .any(|(j, o)| j != s && o.cuts_away(p))
+            };
+            if left.iter().all(cut_elsewhere) {
+                credited += cell_area;
+                continue;
+            }
+            if worst.is_none_or(|(d, _, _)| v.cut.depth[k] > d) {
+                let (x, y) = v.cell_centre(k);
+                worst = Some((v.cut.depth[k], v.face.as_str(), [x, y]));
+            }
+        }
+    }
+    let area = missed - credited;
+    let faces: Vec<&str> = views.iter().map(|v| v.face.as_str()).collect();
+    let detail = match worst {
+        Some((_, face, [x, y])) => format!(
+            "{area:.1} mm2 the {cutter_mm} mm flat and ball miss from every setup ({}); deepest at {x:.1}, {y:.1} in the {face} frame",
+            faces.join(", ")
         ),
         None => format!(
-            "every cell reached from {}",
-            piece.machining_side.as_ref().map(|s| s.face.as_str()).unwrap_or("?")
+            "every cell reached from {}{}",
+            faces.join(" or "),
+            if credited > 0.0 {
+                format!(" ({credited:.1} mm2 one setup misses is cut from another)")
+            } else {
+                String::new()
+            }
         ),
     };
     CheckResult::new(

@@ -52,6 +52,9 @@ pub struct MoldOptions {
     /// Reach below the holder of the mold cutter, mm: the longest of the
     /// shop's cutters (`CheckOptions::cutters`).
     pub cutter_reach_mm: f64,
+    /// The shop's twist drills, largest first: an opening narrower than
+    /// the mold cutter is bored with the largest that fits.
+    pub drills: Vec<ShopDrill>,
     /// Run the mold checks (reachability, demolding, interference, walls).
     pub run_checks: bool,
 }
@@ -70,9 +73,40 @@ impl MoldOptions {
             machining_grid_mm: opts.machining_grid_mm,
             // The molds stage reads one reach: the longest the shop has.
             cutter_reach_mm: opts.longest_reach_mm(),
+            drills: drills_of(&opts.cutters),
             run_checks: true,
         }
     }
+}
+
+/// A twist drill of the shop, as the molds stage sizes openings by it.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ShopDrill {
+    /// Catalog name.
+    pub name: String,
+    /// Diameter, mm.
+    pub diameter_mm: f64,
+    /// Deepest hole it drills (its flute length), mm.
+    pub reach_mm: f64,
+}
+
+/// The twist drills among `cutters`, largest first (ties by name).
+fn drills_of(cutters: &[crate::catalog::Cutter]) -> Vec<ShopDrill> {
+    let mut d: Vec<ShopDrill> = cutters
+        .iter()
+        .filter(|c| !c.is_end_mill())
+        .map(|c| ShopDrill {
+            name: c.name.clone(),
+            diameter_mm: c.diameter_mm,
+            reach_mm: c.reach_mm,
+        })
+        .collect();
+    d.sort_by(|a, b| {
+        b.diameter_mm
+            .total_cmp(&a.diameter_mm)
+            .then(a.name.cmp(&b.name))
+    });
+    d
 }
 
 /// Diameter of a registration key between two mold halves, in cutter
@@ -129,6 +163,8 @@ pub fn build_molds(
                 margin_mm: design.mold_margin_mm,
                 shrinkage_percent: design.shrinkage_percent,
                 cutter_mm: cutter,
+                cutter_reach_mm: opts.cutter_reach_mm,
+                drills: &opts.drills,
             })
         })
         .collect::<Result<Vec<_>, _>>()?;
@@ -138,6 +174,8 @@ pub fn build_molds(
         casings: [&molds[0].formed_part, &molds[1].formed_part],
         margin_mm: design.mold_margin_mm,
         cutter_mm: cutter,
+        cutter_reach_mm: opts.cutter_reach_mm,
+        drills: &opts.drills,
     })?;
     molds.push(overmold);
     let checks = if opts.run_checks {

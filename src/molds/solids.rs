@@ -194,6 +194,36 @@ pub fn opening(
     )
 }
 
+/// Largest sliver a drilled opening's facets leave beyond the drill's
+/// circle, mm: the mill's 0.005 mm repeatability, so the drilled hole
+/// matches the faceted opening within what the toolpaths may leave.
+pub const DRILLED_FACET_MM: f64 = 0.005;
+
+/// A vertical opening bored by a drill of `radius` at `(x, y)` from
+/// `start_z` to [`OVERSHOOT_MM`] above the block top: a polygon
+/// circumscribed about the drill's circle (every facet touches it, so the
+/// drill never cuts past one), fine enough that its corners stand at most
+/// [`DRILLED_FACET_MM`] beyond the circle.
+pub fn drilled_opening(
+    x: f64,
+    y: f64,
+    start_z: f64,
+    radius: f64,
+    block_box: &Aabb,
+) -> Result<Mesh, GeometryError> {
+    // Corner excess r (sec(π/n) − 1) <= tol: n >= π / acos(r / (r + tol)).
+    let n = (std::f64::consts::PI / (radius / (radius + DRILLED_FACET_MM)).acos()).ceil() as usize;
+    let n = n.div_ceil(4).max(4) * 4;
+    let corner = radius / (std::f64::consts::PI / n as f64).cos();
+    let profile: Vec<(f64, f64)> = (0..n)
+        .map(|i| {
+            let a = std::f64::consts::TAU * i as f64 / n as f64;
+            (x + corner * a.cos(), y + corner * a.sin())
+        })
+        .collect();
+    crate::geometry::extrude_convex(Axis::Z, &profile, start_z, block_box.max.z + OVERSHOOT_MM)
+}
+
 /// `mesh` scaled by `k` about the origin (the U-joint centre).
 pub fn scaled(mesh: &Mesh, k: f64) -> Mesh {
     if k == 1.0 {

@@ -15,7 +15,7 @@
 
 use super::openings::high_points;
 use super::parting::{halves, PartingRegions};
-use super::solids::{block, core_pull, core_solid, grown, opening, scaled};
+use super::solids::{block, core_pull, core_solid, drilled_opening, grown, opening, scaled};
 use super::Mold;
 use super::{MoldError, MoldPiece, MoldStage, Opening, PieceKind, PostOperation};
 use crate::geometry::{difference, difference_all, intersection, union_all, Aabb, Mesh};
@@ -41,6 +41,11 @@ pub struct Stage1Input<'a> {
     pub shrinkage_percent: f64,
     /// Mold cutter diameter, mm.
     pub cutter_mm: f64,
+    /// Reach of the longest mold cutter below its holder, mm (the pieces'
+    /// machining setups).
+    pub cutter_reach_mm: f64,
+    /// The shop's twist drills, largest first.
+    pub drills: &'a [super::ShopDrill],
 }
 
 /// Builds one stage-1 mold.
@@ -54,6 +59,8 @@ pub fn stage1_mold(input: &Stage1Input) -> Result<Mold, MoldError> {
     // Sizes that are stated as cast are divided by k here, so that after
     // the final scaling they come out as stated.
     let (margin, cutter) = (input.margin_mm / k, input.cutter_mm / k);
+    // The pieces are set up at their final (scaled) size: the reach as is.
+    let reach = input.cutter_reach_mm;
     let plane = input.part.parting.plane_mm;
     // The solid with the halves' cuts: the cores' features still filled.
     let uncored = difference_all(&input.plan.solid, &input.plan.molded_cuts).map_err(geo)?;
@@ -96,7 +103,16 @@ pub fn stage1_mold(input: &Stage1Input) -> Result<Mold, MoldError> {
     } else {
         difference(&uncored, &union_all(&core_solids).map_err(geo)?).map_err(geo)?
     };
-    let (sprue, vents, openings) = openings(&formed, &bb, cutter).map_err(geo)?;
+    // The drills' sizes are stated as cast, like the cutter's.
+    let drills: Vec<super::ShopDrill> = input
+        .drills
+        .iter()
+        .map(|d| super::ShopDrill {
+            diameter_mm: d.diameter_mm / k,
+            ..d.clone()
+        })
+        .collect();
+    let (sprue, vents, openings) = openings(&formed, &bb, cutter, &drills).map_err(geo)?;
     let mut cavity_solids = vec![formed.clone()];
     cavity_solids.extend(openings.iter().cloned());
     let cavity = union_all(&cavity_solids).map_err(geo)?;
@@ -136,7 +152,7 @@ pub fn stage1_mold(input: &Stage1Input) -> Result<Mold, MoldError> {
     let pieces = pieces
         .into_iter()
         .map(|(piece, kind, mesh, pull)| {
-            MoldPiece::new(&name, &piece, kind, scaled(&mesh, k), pull)
+            MoldPiece::new(&name, &piece, kind, scaled(&mesh, k), pull, reach)
         })
         .zip(turned)
         .map(|(piece, turned)| if turned { piece.turned() } else { piece })
@@ -188,11 +204,14 @@ fn empty(what: &str) -> crate::geometry::GeometryError {
 
 /// The sprue and vents of a cavity with their solids: the sprue on its
 /// highest point, a vent on each other high point, each running up to
-/// [`super::solids::OVERSHOOT_MM`] past the top of block `bb`.
+/// [`super::solids::OVERSHOOT_MM`] past the top of block `bb`. An opening
+/// the crest narrows below the `cutter` is bored with the largest of
+/// `drills` (largest first) that fits, at its size.
 pub(super) fn openings(
     formed: &Mesh,
     bb: &Aabb,
     cutter: f64,
+    drills: &[super::ShopDrill],
 ) -> Result<(Opening, Vec<Opening>, Vec<Mesh>), crate::geometry::GeometryError> {
     let r_sprue = 0.5 * SPRUE_DIAMETER_PER_CUTTER * cutter;
     let r_vent = 0.5 * VENT_DIAMETER_PER_CUTTER * cutter;
@@ -200,8 +219,15 @@ pub(super) fn openings(
     let mut described = Vec::new();
     let mut solids = Vec::new();
     for (n, p) in points.iter().enumerate() {
-        let r = p.radius;
-        solids.push(opening(p.at.x, p.at.y, p.start_z, r, bb)?);
+        let narrowed = p.radius < 0.5 * cutter - 1e-9;
+        let drill = drills
+            .iter()
+            .find(|d| narrowed && 0.5 * d.diameter_mm <= p.radius + 1e-9);
+        let r = drill.map_or(p.radius, |d| 0.5 * d.diameter_mm);
+        solids.push(match drill {
+            Some(_) => drilled_opening(p.at.x, p.at.y, p.start_z, r, bb)?,
+            None => opening(p.at.x, p.at.y, p.start_z, r, bb)?,
+        });
         described.push(Opening {
             name: if n == 0 {
                 "sprue".into()
@@ -211,6 +237,8 @@ pub(super) fn openings(
             at_mm: p.at.into(),
             diameter_mm: 2.0 * r,
             length_mm: bb.max.z - p.at.z,
+            start_z_mm: p.start_z,
+            drill: drill.map(|d| d.name.clone()),
         });
     }
     let mut it = described.into_iter();
@@ -223,6 +251,7 @@ fn scaled_opening(o: Opening, k: f64) -> Opening {
         at_mm: o.at_mm.map(|v| v * k),
         diameter_mm: o.diameter_mm * k,
         length_mm: o.length_mm * k,
+        start_z_mm: o.start_z_mm * k,
         ..o
     }
 }

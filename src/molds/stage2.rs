@@ -43,6 +43,11 @@ pub struct Stage2Input<'a> {
     pub margin_mm: f64,
     /// Mold cutter diameter, mm.
     pub cutter_mm: f64,
+    /// Reach of the longest mold cutter below its holder, mm (the pieces'
+    /// machining setups).
+    pub cutter_reach_mm: f64,
+    /// The shop's twist drills, largest first.
+    pub drills: &'a [super::ShopDrill],
 }
 
 /// Builds the stage-2 overmold.
@@ -55,6 +60,7 @@ pub fn stage2_mold(input: &Stage2Input) -> Result<Mold, MoldError> {
     let parts = input.parts;
     let plan = &parts.overmold;
     let (margin, cutter) = (input.margin_mm, input.cutter_mm);
+    let reach = input.cutter_reach_mm;
     let span = joint_span(parts, plan.joint_x).map_err(geo)?;
     let span_box = block(&span).map_err(geo)?;
     let clipped = input
@@ -81,7 +87,7 @@ pub fn stage2_mold(input: &Stage2Input) -> Result<Mold, MoldError> {
         .collect::<Result<Vec<_>, _>>()
         .map_err(geo)?;
     let cross = &parts.cross.mesh;
-    let (sprue, vents, opening_solids) = openings(cross, &bb, cutter).map_err(geo)?;
+    let (sprue, vents, opening_solids) = openings(cross, &bb, cutter, input.drills).map_err(geo)?;
     let mut cavity_solids = vec![cross.clone()];
     cavity_solids.extend(opening_solids);
     let cavity =
@@ -127,8 +133,15 @@ pub fn stage2_mold(input: &Stage2Input) -> Result<Mold, MoldError> {
     let (top, bottom) =
         halves_of(parts, &bb, &slide_union, &board_off, margin, cutter).map_err(geo)?;
     let mut pieces = vec![
-        MoldPiece::new(&name, "top", PieceKind::Half, top, [0.0, 0.0, 1.0]),
-        MoldPiece::new(&name, "bottom", PieceKind::Half, bottom, [0.0, 0.0, -1.0]),
+        MoldPiece::new(&name, "top", PieceKind::Half, top, [0.0, 0.0, 1.0], reach),
+        MoldPiece::new(
+            &name,
+            "bottom",
+            PieceKind::Half,
+            bottom,
+            [0.0, 0.0, -1.0],
+            reach,
+        ),
     ];
     for (s, solid) in &slides {
         let piece =
@@ -139,6 +152,7 @@ pub fn stage2_mold(input: &Stage2Input) -> Result<Mold, MoldError> {
             PieceKind::Core,
             piece,
             [s.pull.x, s.pull.y, s.pull.z],
+            reach,
         ));
     }
     for (s, m) in shims {
@@ -149,6 +163,7 @@ pub fn stage2_mold(input: &Stage2Input) -> Result<Mold, MoldError> {
                 PieceKind::Shim,
                 m,
                 [s.pull.x, s.pull.y, s.pull.z],
+                reach,
             )
             .cut_from_sheet(),
         );
@@ -162,6 +177,7 @@ pub fn stage2_mold(input: &Stage2Input) -> Result<Mold, MoldError> {
                 PieceKind::Sleeve,
                 m,
                 [pull.x, pull.y, pull.z],
+                reach,
             )
             .cut_from_tube(),
         );

@@ -71,6 +71,11 @@ pub struct MoldPiece {
     /// Further setups, refixtured with another face up, that cut what the
     /// first cannot see (a bore through a wall); empty for most pieces.
     pub further_setups: Vec<MachiningSide>,
+    /// Per setup (the first, then the further ones), per triangle of
+    /// `mesh`: whether that setup forms the face and no earlier one does.
+    /// The toolpaths of a further setup cut only round its faces.
+    #[serde(skip)]
+    pub setup_faces: Vec<Vec<bool>>,
     /// Why the piece is not milled, or what no setup can form.
     pub machining_flag: Option<String>,
     /// Bounding box, smallest corner, mm.
@@ -93,6 +98,13 @@ pub struct Opening {
     pub diameter_mm: f64,
     /// Length from the cavity to the block face, mm.
     pub length_mm: f64,
+    /// Height where the opening's solid starts, sunk below the crest into
+    /// the part (the bore is cavity down to here), mm.
+    pub start_z_mm: f64,
+    /// The catalog twist drill that bores it from the block face, when the
+    /// cavity's crest is narrower than the mold cutter (the opening is then
+    /// that drill's size); `None`: milled with the end mills.
+    pub drill: Option<String>,
 }
 
 /// An operation done on the cast part after demolding instead of being

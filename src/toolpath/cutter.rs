@@ -12,7 +12,13 @@ pub enum CutterShape {
     Flat,
     /// Ball end: a hemisphere of the cutter radius at the tip.
     Ball,
+    /// A twist drill's 118° point: a cone at the tip (it only moves along
+    /// its axis, see [`super::drilling`]).
+    Drill,
 }
+
+/// Rise of a 118° drill point per mm from its axis: cot 59°.
+pub const DRILL_POINT_RISE: f64 = 0.600_9;
 
 /// A cutter with its cutting data, numbered as in the program's tool table.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -42,10 +48,10 @@ impl Tool {
         Tool {
             number,
             name: c.name.clone(),
-            shape: if c.shape == "ball" {
-                CutterShape::Ball
-            } else {
-                CutterShape::Flat
+            shape: match c.shape.as_str() {
+                "ball" => CutterShape::Ball,
+                "drill" => CutterShape::Drill,
+                _ => CutterShape::Flat,
             },
             radius_mm: 0.5 * c.diameter_mm,
             reach_mm: c.reach_mm,
@@ -56,10 +62,12 @@ impl Tool {
     }
 
     /// Height of the cutter's profile above its tip at distance `d` from
-    /// its axis (d ≤ radius), mm: 0 for a flat end, R − √(R² − d²) for a ball.
+    /// its axis (d ≤ radius), mm: 0 for a flat end, R − √(R² − d²) for a ball,
+    /// d cot 59° for a drill's point.
     pub fn profile_mm(&self, d: f64) -> f64 {
         match self.shape {
             CutterShape::Flat => 0.0,
+            CutterShape::Drill => DRILL_POINT_RISE * d,
             CutterShape::Ball => {
                 let r = self.radius_mm;
                 r - (r * r - d * d).max(0.0).sqrt()

@@ -160,8 +160,10 @@ impl DropCutter {
         let k = j * self.nx + i;
         let bucket = &self.items[self.start[k] as usize..self.start[k + 1] as usize];
         // Ball: the centre can rise R above a triangle's top at most.
+        // A drill is never dropped (it only bores along its axis): taken
+        // as a flat disc, the lowest it could be.
         let lift = match self.shape {
-            CutterShape::Flat => 0.0,
+            CutterShape::Flat | CutterShape::Drill => 0.0,
             CutterShape::Ball => r,
         };
         let mut best = f64::NEG_INFINITY;
@@ -174,7 +176,7 @@ impl DropCutter {
                 continue;
             }
             let z = match self.shape {
-                CutterShape::Flat => flat_contact(t, x, y, r),
+                CutterShape::Flat | CutterShape::Drill => flat_contact(t, x, y, r),
                 CutterShape::Ball => ball_contact(t, x, y, r),
             };
             if z > best {
@@ -182,7 +184,7 @@ impl DropCutter {
             }
         }
         match self.shape {
-            CutterShape::Flat => best.is_finite().then_some(best),
+            CutterShape::Flat | CutterShape::Drill => best.is_finite().then_some(best),
             CutterShape::Ball => best.is_finite().then_some(best - r),
         }
     }

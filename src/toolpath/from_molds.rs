@@ -2,41 +2,62 @@
 //! frames: each milled piece once per setup, rotated so that setup's face
 //! points at the spindle (+z); its stock is the rotated piece's bounding
 //! box (the mold pieces are cut from blocks of that size). A further setup
-//! carries the triangles it must form: those it sees and no earlier setup
-//! does (a pin seat bored through a wall under the parting face).
+//! carries the triangles it must form, as the molds stage assigned them:
+//! those it forms and no earlier setup does (a pin seat bored through a
+//! wall under the parting face, a sprue deeper than the reach).
 
+use super::drilling::DrillHole;
 use super::PieceToMachine;
 use crate::geometry::Mesh;
-use crate::molds::{faces_cut_from, MachiningSide, MoldPiece, MoldSet};
+use crate::molds::{MachiningSide, Mold, MoldPiece, MoldSet, PieceKind};
 use nalgebra::{Point3, Rotation3, Vector3};
 
 /// Every setup of every milled piece of `set`, in file order, cut from
 /// `material` (a catalog tooling material).
 pub fn pieces_from_molds(set: &MoldSet, material: &str) -> Vec<PieceToMachine> {
     set.pieces()
-        .flat_map(|(_, p)| setups_of(p, material))
+        .flat_map(|(m, p)| setups_of(m, p, material))
         .collect()
 }
 
-fn setups_of(p: &MoldPiece, material: &str) -> Vec<PieceToMachine> {
+/// The drilled openings of `mold` that `p` holds, as holes for a setup
+/// with `up` towards the spindle: the openings run up +z from the cavity
+/// through the top half, so they are drilled from its +z face.
+fn drill_holes(mold: &Mold, p: &MoldPiece, up: &Vector3<f64>) -> Vec<DrillHole> {
+    let top_half = p.kind == PieceKind::Half && p.pull_direction == [0.0, 0.0, 1.0];
+    if !top_half || (up - Vector3::z()).norm() > 1e-12 {
+        return Vec::new();
+    }
+    std::iter::once(&mold.sprue)
+        .chain(&mold.vents)
+        .filter_map(|o| {
+            Some(DrillHole {
+                name: o.name.clone(),
+                drill: o.drill.clone()?,
+                x: o.at_mm[0],
+                y: o.at_mm[1],
+                diameter_mm: o.diameter_mm,
+                // Down to where the opening's solid starts, sunk into the
+                // part: cavity all the way, so the wall is formed to its end.
+                bottom_z: o.start_z_mm,
+            })
+        })
+        .collect()
+}
+
+fn setups_of(mold: &Mold, p: &MoldPiece, material: &str) -> Vec<PieceToMachine> {
     let Some(first) = &p.machining_side else {
         return Vec::new();
     };
     let sides: Vec<&MachiningSide> = std::iter::once(first).chain(&p.further_setups).collect();
-    let mut seen_before = vec![false; p.mesh.triangles.len()];
     let mut out = Vec::new();
     for (k, side) in sides.iter().enumerate() {
         let up = Vector3::from(side.up);
-        let seen = faces_cut_from(&p.mesh, &up);
-        let cut_faces = (k > 0).then(|| {
-            seen.iter()
-                .zip(&seen_before)
-                .map(|(&s, &b)| s && !b)
-                .collect::<Vec<bool>>()
-        });
-        for (b, s) in seen_before.iter_mut().zip(&seen) {
-            *b |= s;
-        }
+        let cut_faces = if k > 0 {
+            Some(p.setup_faces.get(k).cloned().unwrap_or_default())
+        } else {
+            None
+        };
         let Some(mesh) = turned_up(&p.mesh, &up) else {
             continue;
         };
@@ -55,6 +76,7 @@ fn setups_of(p: &MoldPiece, material: &str) -> Vec<PieceToMachine> {
             stock_min: [b.min.x, b.min.y, b.min.z],
             stock_max: [b.max.x, b.max.y, b.max.z],
             material: material.to_string(),
+            drill_holes: drill_holes(mold, p, &up),
         });
     }
     out

@@ -63,12 +63,15 @@ pub fn write_program(h: &ProgramHeader, ops: &[Operation]) -> String {
             continue;
         }
         listed.push(t.number);
+        let kind = match t.shape {
+            super::cutter::CutterShape::Drill => "twist drill, 118 deg point".to_string(),
+            s => format!("{s:?} end"),
+        };
         let _ = writeln!(
             g,
-            "(T{} {}: {:?} end, diameter {} mm, reach {} mm)",
+            "(T{} {}: {kind}, diameter {} mm, reach {} mm)",
             t.number,
             t.name,
-            t.shape,
             num(2.0 * t.radius_mm),
             num(t.reach_mm)
         );

@@ -12,7 +12,9 @@
 //!    finishing ball cannot reach;
 //! 4. **rest plunges**: the program is simulated, and every cell it left
 //!    that the reach model says a ball reaches gets that ball plunged where
-//!    the model's minimum is taken (a bore barely wider than the ball).
+//!    the model's minimum is taken (a bore barely wider than the ball);
+//! 5. **drilling** ([`drilling`]): the vents and sprue narrower than every
+//!    end mill are peck-drilled from the block's outer face.
 //!
 //! A piece no single side serves ([`from_molds`]) is cut first from its
 //! parting face and then from the sides that see the rest; a further
@@ -29,6 +31,7 @@
 //! minimum corner on its top face.
 
 pub mod cutter;
+pub mod drilling;
 pub mod drop_cutter;
 mod error;
 pub mod from_molds;
@@ -78,6 +81,9 @@ pub struct PieceToMachine {
     pub stock_max: [f64; 3],
     /// The stock material (a catalog `machining` table's material).
     pub material: String,
+    /// Holes this setup drills (in this frame): the openings no end mill
+    /// fits, from the face towards the spindle.
+    pub drill_holes: Vec<drilling::DrillHole>,
 }
 
 impl PieceToMachine {
@@ -93,6 +99,7 @@ impl PieceToMachine {
             stock_min: lo,
             stock_max: hi,
             material: material.into(),
+            drill_holes: Vec::new(),
         }
     }
 }

@@ -33,6 +33,9 @@ pub enum OperationKind {
     /// (a bore barely wider than the cutter, which no raster row crosses
     /// at its centre).
     RestPlunge,
+    /// Peck drilling of the holes narrower than every end mill (a mold's
+    /// vents and sprue), from the block's outer face through to the cavity.
+    Drilling,
 }
 
 /// One operation of one tool.

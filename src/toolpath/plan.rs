@@ -2,6 +2,7 @@
 //! raster and waterline, rest machining; writes the program and verifies it.
 
 use super::cutter::{CutterShape, Tool};
+use super::drilling::{drilled_floor, drilling, DrillHole};
 use super::drop_cutter::DropCutter;
 use super::gcode::{tool_table, write_program, ProgramHeader};
 use super::height_grid::HeightGrid;
@@ -119,12 +120,18 @@ const BREAKTHROUGH_MM: f64 = 0.5;
 struct SetupZone {
     mask: CellMask,
     floor_z: f64,
+    /// Per cell, the lowest of the faces whose grown footprint covers it
+    /// (+∞ off the zone): how deep this setup must cut there. A sprue
+    /// 15 mm deep and a vent 37 mm deep in one setup are each judged to
+    /// their own ends.
+    cell_floor_z: Vec<f64>,
 }
 
 /// The zone of the triangles `faces` of `mesh` (work frame) on `grid`, the
 /// cells grown by `grow_mm`; `None` when no triangle is marked.
 fn setup_zone(mesh: &Mesh, faces: &[bool], grid: &HeightGrid, grow_mm: f64) -> Option<SetupZone> {
     let mut cells = vec![false; grid.nx * grid.ny];
+    let mut cell_floor_z = vec![f64::INFINITY; grid.nx * grid.ny];
     let mut floor_z = f64::INFINITY;
     for t in (0..mesh.triangles.len()).filter(|&t| faces.get(t) == Some(&true)) {
         let pts = mesh.triangle_points(t);
@@ -140,6 +147,8 @@ fn setup_zone(mesh: &Mesh, faces: &[bool], grid: &HeightGrid, grow_mm: f64) -> O
         for j in j0..=j1 {
             for i in i0..=i1 {
                 cells[j * grid.nx + i] = true;
+                let f = &mut cell_floor_z[j * grid.nx + i];
+                *f = f.min(lo(2));
             }
         }
     }
@@ -149,6 +158,7 @@ fn setup_zone(mesh: &Mesh, faces: &[bool], grid: &HeightGrid, grow_mm: f64) -> O
             cells,
         },
         floor_z,
+        cell_floor_z,
     })
 }
 
@@ -218,16 +228,24 @@ pub fn plan_piece(
         ),
     };
     // The surface each leftover is measured against: the target, and in a
-    // further setup only its zone, no deeper than its lowest face.
+    // further setup only its zone, no deeper there than the lowest face
+    // over the cell (+∞ off the zone).
     let mut leftover_target = target.clone();
     if let Some(z) = &zone {
-        for (t, &inside) in leftover_target.z.iter_mut().zip(&z.mask.cells) {
-            *t = if inside {
-                t.max(z.floor_z)
-            } else {
-                f64::INFINITY
-            };
+        for (t, &f) in leftover_target.z.iter_mut().zip(&z.cell_floor_z) {
+            *t = t.max(f);
         }
+    }
+    // Holes no end mill fits are drilled: their bores are judged down to
+    // their ends (below lies the cavity they break into).
+    let holes: Vec<DrillHole> = piece
+        .drill_holes
+        .iter()
+        .map(|h| h.in_work_frame([lo[0], lo[1]], hi[2]))
+        .collect();
+    let drilled = drilled_floor(&grid, &mesh, &holes);
+    for (t, &d) in leftover_target.z.iter_mut().zip(&drilled) {
+        *t = t.max(d);
     }
     let depth = -leftover_target
         .z
@@ -322,11 +340,18 @@ pub fn plan_piece(
     }
     // An operation that found nothing to cut in its zone is left out.
     ops.retain(|o| o.moves.len() > 1);
-    let unreachable = left_mask(&reached, &leftover_target, limit);
+    let drill_ops = drilling_operations(piece, &holes, cutters, m, clear)?;
+    // What the end mills cannot reach and no drill bores is left out of
+    // the leftover verdict; a drilled hole is judged like any cut cell.
+    let unreachable: Vec<bool> = left_mask(&reached, &leftover_target, limit)
+        .iter()
+        .zip(&drilled)
+        .map(|(&u, &d)| u && d == f64::NEG_INFINITY)
+        .collect();
 
     // Program, tool table, simulation, times.
     let mut tools: Vec<Tool> = Vec::new();
-    for o in &ops {
+    for o in ops.iter().chain(&drill_ops) {
         if !tools.iter().any(|t| t.number == o.tool.number) {
             tools.push(o.tool.clone());
         }
@@ -376,9 +401,10 @@ pub fn plan_piece(
     // The program's own text is what is verified: its plunges are read
     // back and simulated onto what its passes left.
     let (mut sim, mut log) = (passes_sim, passes_log);
-    if !plunge_ops.is_empty() {
+    if !plunge_ops.is_empty() || !drill_ops.is_empty() {
         let passes = ops.len();
         ops.extend(plunge_ops);
+        ops.extend(drill_ops);
         program = write_program(&header, &ops);
         simulate_operations_from(&mut sim, &mut log, &program, &tools, start, passes)?;
     }
@@ -408,6 +434,36 @@ pub fn plan_piece(
         verification,
         program,
     })
+}
+
+/// The drilling operations of `holes` (work frame): one per catalog drill,
+/// its holes in the order given.
+fn drilling_operations(
+    piece: &PieceToMachine,
+    holes: &[DrillHole],
+    cutters: &[(u32, &Cutter)],
+    m: &Machining,
+    clear: Clearance,
+) -> Result<Vec<Operation>, ToolpathError> {
+    let mut names: Vec<&str> = holes.iter().map(|h| h.drill.as_str()).collect();
+    names.dedup();
+    names
+        .iter()
+        .enumerate()
+        .filter(|(k, n)| !names[..*k].contains(n))
+        .map(|(_, name)| {
+            let (number, c) = cutters
+                .iter()
+                .find(|(_, c)| c.name == *name)
+                .ok_or_else(|| ToolpathError::NoCutter {
+                    piece: piece.name.clone(),
+                    reason: format!("the catalog has no drill {name} for its holes"),
+                })?;
+            let tool = Tool::from_catalog(*number, c, m);
+            let mine: Vec<&DrillHole> = holes.iter().filter(|h| h.drill == *name).collect();
+            Ok(drilling(&tool, &mine, clear))
+        })
+        .collect()
 }
 
 /// Where `tool` must plunge so that no cell the program left above

@@ -12,7 +12,7 @@
 //! each cell's cut is found exactly, not by stamping the cutter along the
 //! move.
 
-use super::cutter::{CutterShape, Tool};
+use super::cutter::{CutterShape, Tool, DRILL_POINT_RISE};
 use super::height_grid::HeightGrid;
 
 /// A straight move of one tool, tip positions in mm.
@@ -71,6 +71,11 @@ fn lowest_over(shape: CutterShape, r: f64, s: &Segment, cx: f64, cy: f64) -> Opt
     let z = |t: f64| s.from[2] + t * dz;
     match shape {
         CutterShape::Flat => Some(z(t0).min(z(t1))),
+        // A drill moves along its axis: exact there (the point's cone over
+        // the column). Any other move (a rapid above the stock) takes the
+        // flat disc at the tip, lower than the cone: it never hides a cut.
+        CutterShape::Drill if a < 1e-18 => Some(z(t0).min(z(t1)) + DRILL_POINT_RISE * c.sqrt()),
+        CutterShape::Drill => Some(z(t0).min(z(t1))),
         CutterShape::Ball => {
             let f = |t: f64| {
                 let d2 = (a * t * t + b * t + c).min(r2);
