@@ -7,9 +7,9 @@ use super::gcode::{tool_table, write_program, ProgramHeader};
 use super::height_grid::HeightGrid;
 use super::path::{CellMask, ClSurface, Clearance, Operation, OperationKind};
 use super::raster::{passes_operation, raster_rows};
-use super::reach::{dilate, left_mask, reachable_surface};
+use super::reach::{dilate, left_mask, reachable_surface, Reach};
 use super::roughing::{roughing, RoughingPlan};
-use super::simulate::{cut, Segment};
+use super::simulate::{cut, Segment, SimulationLog};
 use super::time_estimate::path_time;
 use super::verify::{compare, simulate_operations_from, simulate_program, Verification};
 use super::waterline::{waterlines, ClGrid};
@@ -182,6 +182,266 @@ fn setup_tools(
     ))
 }
 
+/// A piece in its work frame (origin at the stock's (x, y) minimum on its
+/// top face), with the surfaces its setup is measured against.
+struct Frame {
+    mesh: Mesh,
+    /// Stock size, mm.
+    size: [f64; 3],
+    /// The stock's (x, y) box in the work frame, mm.
+    lo: [f64; 2],
+    hi: [f64; 2],
+    /// The stock bottom, mm.
+    bottom: f64,
+    grid: HeightGrid,
+    target: HeightGrid,
+    /// A further setup's zone.
+    zone: Option<SetupZone>,
+    /// The surface each leftover is measured against: the target, and in
+    /// a further setup only its zone, no deeper than its lowest face.
+    leftover_target: HeightGrid,
+    /// Deepest point the setup cuts below the stock top, mm.
+    depth: f64,
+}
+
+impl Frame {
+    /// The work frame of `piece`, its target and its setup's zone.
+    fn new(
+        piece: &PieceToMachine,
+        cutters: &[(u32, &Cutter)],
+        opts: &ToolpathOptions,
+    ) -> Result<Frame, ToolpathError> {
+        let lo = piece.stock_min;
+        let hi = piece.stock_max;
+        let size = [hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]];
+        if piece.mesh.is_empty() {
+            return Err(ToolpathError::EmptyPiece(piece.name.clone()));
+        }
+        let mesh: Mesh = piece.mesh.translated(Vector3::new(-lo[0], -lo[1], -hi[2]));
+        let (wlo, whi) = ([0.0, 0.0], [size[0], size[1]]);
+        let bottom = -size[2];
+        let grid = HeightGrid::level(wlo, whi, opts.grid_mm, 0.0);
+        let target = grid.top_of(&mesh, bottom);
+        // A further setup works only over the faces it must form, down to
+        // a little past the lowest of them; the largest catalog cutter
+        // bounds how far round them its cutters stand.
+        let widest = cutters
+            .iter()
+            .map(|(_, c)| 0.5 * c.diameter_mm)
+            .fold(0.0, f64::max);
+        let zone = match &piece.cut_faces {
+            None => None,
+            Some(f) => Some(
+                setup_zone(&mesh, f, &grid, widest + 2.0 * grid.cell_mm).ok_or_else(|| {
+                    ToolpathError::EmptyPiece(format!("{} (its setup forms no face)", piece.name))
+                })?,
+            ),
+        };
+        let mut leftover_target = target.clone();
+        if let Some(z) = &zone {
+            for (t, &inside) in leftover_target.z.iter_mut().zip(&z.mask.cells) {
+                *t = if inside {
+                    t.max(z.floor_z)
+                } else {
+                    f64::INFINITY
+                };
+            }
+        }
+        let depth = -leftover_target
+            .z
+            .iter()
+            .copied()
+            .filter(|z| z.is_finite())
+            .fold(0.0, f64::min);
+        Ok(Frame {
+            mesh,
+            size,
+            lo: wlo,
+            hi: whi,
+            bottom,
+            grid,
+            target,
+            zone,
+            leftover_target,
+            depth,
+        })
+    }
+
+    /// The cells a further setup works in.
+    fn within(&self) -> Option<&CellMask> {
+        self.zone.as_ref().map(|z| &z.mask)
+    }
+
+    /// Lowest tip height of `t`: its reach, the stock bottom, and in a
+    /// further setup a little past the zone's lowest face.
+    fn floor(&self, t: &Tool) -> f64 {
+        let f = self.bottom.max(-t.reach_mm);
+        self.zone
+            .as_ref()
+            .map_or(f, |z| f.max(z.floor_z - t.radius_mm - BREAKTHROUGH_MM))
+    }
+}
+
+/// A ball cutter of a setup, its drop-cutter built once for its passes,
+/// its reach and its rest plunges.
+struct Ball<'a> {
+    tool: &'a Tool,
+    dc: DropCutter,
+    floor_z: f64,
+}
+
+impl<'a> Ball<'a> {
+    fn new(f: &Frame, tool: &'a Tool) -> Self {
+        Ball {
+            tool,
+            dc: DropCutter::new(&f.mesh, CutterShape::Ball, tool.radius_mm),
+            floor_z: f.floor(tool),
+        }
+    }
+
+    /// Its cutter-location surface in the setup's zone.
+    fn cl<'b>(&'b self, f: &'b Frame) -> ClSurface<'b> {
+        ClSurface {
+            dc: &self.dc,
+            floor_z: self.floor_z,
+            offset_z: 0.0,
+            within: f.within(),
+        }
+    }
+
+    /// What it reaches over the setup's zone.
+    fn reach(&self, f: &Frame) -> Reach {
+        let only = f.within().map(|z| z.cells.as_slice());
+        reachable_surface(&f.grid, self.tool, &self.cl(f), only)
+    }
+}
+
+/// Z-level roughing with the stock to leave (a flat of radius R + s,
+/// raised by s).
+fn roughing_op(f: &Frame, rough: &Tool, m: &Machining, clear: Clearance) -> Operation {
+    let s = m.stock_to_leave_mm;
+    let dc = DropCutter::new(&f.mesh, CutterShape::Flat, rough.radius_mm + s);
+    let cl = ClSurface {
+        dc: &dc,
+        floor_z: f.floor(rough),
+        offset_z: s,
+        within: f.within(),
+    };
+    let plan = RoughingPlan {
+        lo: f.lo,
+        hi: f.hi,
+        top_z: 0.0,
+        axial_mm: m.roughing_axial_depth_fraction * 2.0 * rough.radius_mm,
+        stepover_mm: m.roughing_radial_depth_fraction * 2.0 * rough.radius_mm,
+        sample_mm: (0.25 * rough.radius_mm).min(0.5),
+    };
+    roughing(rough, &cl, &plan, clear)
+}
+
+/// The raster and (where there are steep walls) waterline passes of a
+/// ball, kept to `only`'s cells when given, and what the ball reaches.
+fn ball_passes(
+    f: &Frame,
+    ball: &Ball,
+    only: Option<&[bool]>,
+    kind: [OperationKind; 2],
+    m: &Machining,
+    opts: &ToolpathOptions,
+    clear: Clearance,
+) -> (Vec<Operation>, Reach) {
+    let tool = ball.tool;
+    let cl = ball.cl(f);
+    let step = flat_stepover_mm(tool.radius_mm, m.scallop_mm);
+    let half = std::f64::consts::FRAC_1_SQRT_2;
+    let sample = (0.25 * tool.radius_mm).min(0.25);
+    let keep = |passes: Vec<Vec<[f64; 3]>>| match only {
+        None => passes,
+        Some(mask) => split_to_mask(passes, mask, &f.grid),
+    };
+    let rows = keep(raster_rows(&cl, f.lo, f.hi, step * half, sample));
+    let wl_grid = ClGrid::sample(&cl, f.lo, f.hi, opts.grid_mm);
+    let kept = only.map(|mask| (&f.grid, mask));
+    let walls = keep(waterlines(&cl, &wl_grid, step * half, kept));
+    let reach = ball.reach(f);
+    let mut v = vec![passes_operation(kind[0], tool, &cl, &rows, clear)];
+    if !walls.is_empty() {
+        v.push(passes_operation(kind[1], tool, &cl, &walls, clear));
+    }
+    (v, reach)
+}
+
+/// The passes of one setup: roughing, finishing, and rest with the
+/// smaller ball where finishing cannot reach; operations that found
+/// nothing to cut are left out.
+struct Passes<'a> {
+    ops: Vec<Operation>,
+    /// The balls, finishing first, each with its reach when worked out.
+    balls: Vec<(Ball<'a>, Option<Reach>)>,
+    /// Cells no cutter of the setup reaches within the limit.
+    unreachable: Vec<bool>,
+}
+
+// The frame, the three cutters and the settings of one setup's passes.
+#[allow(clippy::too_many_arguments)]
+fn setup_passes<'a>(
+    f: &Frame,
+    (rough, finish, rest): (&Tool, &'a Tool, Option<&'a Tool>),
+    m: &Machining,
+    opts: &ToolpathOptions,
+    clear: Clearance,
+    limit: f64,
+) -> Passes<'a> {
+    let within = f.within();
+    let mut ops = vec![roughing_op(f, rough, m, clear)];
+    let finishing = [
+        OperationKind::FinishingRaster,
+        OperationKind::FinishingWaterline,
+    ];
+    let finish_ball = Ball::new(f, finish);
+    let (finish_ops, finish_reach) = ball_passes(
+        f,
+        &finish_ball,
+        within.map(|z| z.cells.as_slice()),
+        finishing,
+        m,
+        opts,
+        clear,
+    );
+    ops.extend(finish_ops);
+    let mut reached = finish_reach.reached.clone();
+    let mut balls = vec![(finish_ball, Some(finish_reach))];
+    if let Some(rest) = rest {
+        let rest_ball = Ball::new(f, rest);
+        let mut rest_reach = None;
+        let left = left_mask(&reached, &f.leftover_target, limit);
+        if left.iter().any(|&l| l) {
+            let k = (rest.radius_mm / f.grid.cell_mm).ceil() as usize + 2;
+            let mut zone_rest = dilate(&left, f.grid.nx, f.grid.ny, k);
+            if let Some(z) = within {
+                for (r, &inside) in zone_rest.iter_mut().zip(&z.cells) {
+                    *r &= inside;
+                }
+            }
+            let rest_kind = [OperationKind::Rest, OperationKind::Rest];
+            let (rest_ops, reach) =
+                ball_passes(f, &rest_ball, Some(&zone_rest), rest_kind, m, opts, clear);
+            ops.extend(rest_ops);
+            for (a, b) in reached.z.iter_mut().zip(&reach.reached.z) {
+                *a = a.min(*b);
+            }
+            rest_reach = Some(reach);
+        }
+        balls.push((rest_ball, rest_reach));
+    }
+    ops.retain(|o| o.moves.len() > 1);
+    let unreachable = left_mask(&reached, &f.leftover_target, limit);
+    Passes {
+        ops,
+        balls,
+        unreachable,
+    }
+}
+
 /// Plans, writes and verifies the program of one piece in one setup.
 /// `cutters` are the catalog's, numbered as in the shop's tool table.
 pub fn plan_piece(
@@ -190,139 +450,18 @@ pub fn plan_piece(
     m: &Machining,
     opts: &ToolpathOptions,
 ) -> Result<PieceToolpaths, ToolpathError> {
-    let lo = piece.stock_min;
-    let hi = piece.stock_max;
-    let size = [hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]];
-    if piece.mesh.is_empty() {
-        return Err(ToolpathError::EmptyPiece(piece.name.clone()));
-    }
-    // Work frame: origin at the stock's (x, y) minimum on its top face.
-    let mesh: Mesh = piece.mesh.translated(Vector3::new(-lo[0], -lo[1], -hi[2]));
-    let (wlo, whi) = ([0.0, 0.0], [size[0], size[1]]);
-    let bottom = -size[2];
-    let grid = HeightGrid::level(wlo, whi, opts.grid_mm, 0.0);
-    let target = grid.top_of(&mesh, bottom);
-    // A further setup works only over the faces it must form, down to a
-    // little past the lowest of them; the largest catalog cutter bounds
-    // how far round them its cutters stand.
-    let widest = cutters
-        .iter()
-        .map(|(_, c)| 0.5 * c.diameter_mm)
-        .fold(0.0, f64::max);
-    let zone = match &piece.cut_faces {
-        None => None,
-        Some(f) => Some(
-            setup_zone(&mesh, f, &grid, widest + 2.0 * grid.cell_mm).ok_or_else(|| {
-                ToolpathError::EmptyPiece(format!("{} (its setup forms no face)", piece.name))
-            })?,
-        ),
-    };
-    // The surface each leftover is measured against: the target, and in a
-    // further setup only its zone, no deeper than its lowest face.
-    let mut leftover_target = target.clone();
-    if let Some(z) = &zone {
-        for (t, &inside) in leftover_target.z.iter_mut().zip(&z.mask.cells) {
-            *t = if inside {
-                t.max(z.floor_z)
-            } else {
-                f64::INFINITY
-            };
-        }
-    }
-    let depth = -leftover_target
-        .z
-        .iter()
-        .copied()
-        .filter(|z| z.is_finite())
-        .fold(0.0, f64::min);
-    let (rough, finish, rest) = setup_tools(piece, cutters, m, depth, zone.is_some())?;
+    let f = Frame::new(piece, cutters, opts)?;
+    let (rough, finish, rest) = setup_tools(piece, cutters, m, f.depth, f.zone.is_some())?;
     let clear = Clearance {
         safe_z: opts.clearance_mm,
         approach_z: 1.0_f64.min(0.5 * opts.clearance_mm),
     };
-    let floor = |t: &Tool| {
-        let f = bottom.max(-t.reach_mm);
-        zone.as_ref()
-            .map_or(f, |z| f.max(z.floor_z - t.radius_mm - BREAKTHROUGH_MM))
-    };
-    let within = zone.as_ref().map(|z| &z.mask);
-
-    let mut ops = Vec::new();
-    // Roughing with the stock to leave (radius R + s, raised by s).
-    let s = m.stock_to_leave_mm;
-    let dc_rough = DropCutter::new(&mesh, CutterShape::Flat, rough.radius_mm + s);
-    let cl_rough = ClSurface {
-        dc: &dc_rough,
-        floor_z: floor(&rough),
-        offset_z: s,
-        within,
-    };
-    let plan = RoughingPlan {
-        lo: wlo,
-        hi: whi,
-        top_z: 0.0,
-        axial_mm: m.roughing_axial_depth_fraction * 2.0 * rough.radius_mm,
-        stepover_mm: m.roughing_radial_depth_fraction * 2.0 * rough.radius_mm,
-        sample_mm: (0.25 * rough.radius_mm).min(0.5),
-    };
-    ops.push(roughing(&rough, &cl_rough, &plan, clear));
-
-    // Finishing, then rest with the smaller ball where finishing cannot reach.
-    let ball_ops = |tool: &Tool, only: Option<&[bool]>, kind: [OperationKind; 2]| {
-        let dc = DropCutter::new(&mesh, CutterShape::Ball, tool.radius_mm);
-        let cl = ClSurface {
-            dc: &dc,
-            floor_z: floor(tool),
-            offset_z: 0.0,
-            within,
-        };
-        let step = flat_stepover_mm(tool.radius_mm, m.scallop_mm);
-        let half = std::f64::consts::FRAC_1_SQRT_2;
-        let sample = (0.25 * tool.radius_mm).min(0.25);
-        let keep = |passes: Vec<Vec<[f64; 3]>>| match only {
-            None => passes,
-            Some(mask) => split_to_mask(passes, mask, &grid),
-        };
-        let rows = keep(raster_rows(&cl, wlo, whi, step * half, sample));
-        let wl_grid = ClGrid::sample(&cl, wlo, whi, opts.grid_mm);
-        let walls = keep(waterlines(&cl, &wl_grid, step * half));
-        let reached = reachable_surface(&grid, tool, &cl, within.map(|z| z.cells.as_slice()));
-        let mut v = vec![passes_operation(kind[0], tool, &cl, &rows, clear)];
-        if !walls.is_empty() {
-            v.push(passes_operation(kind[1], tool, &cl, &walls, clear));
-        }
-        (v, reached)
-    };
     let limit = m.scallop_mm + opts.repeatability_mm;
-    let finishing = [
-        OperationKind::FinishingRaster,
-        OperationKind::FinishingWaterline,
-    ];
-    let (finish_ops, reached_finish) =
-        ball_ops(&finish, within.map(|z| z.cells.as_slice()), finishing);
-    ops.extend(finish_ops);
-    let mut reached = reached_finish;
-    if let Some(rest) = &rest {
-        let left = left_mask(&reached, &leftover_target, limit);
-        if left.iter().any(|&l| l) {
-            let k = (rest.radius_mm / grid.cell_mm).ceil() as usize + 2;
-            let mut zone_rest = dilate(&left, grid.nx, grid.ny, k);
-            if let Some(z) = within {
-                for (r, &inside) in zone_rest.iter_mut().zip(&z.cells) {
-                    *r &= inside;
-                }
-            }
-            let rest_kind = [OperationKind::Rest, OperationKind::Rest];
-            let (rest_ops, reached_rest) = ball_ops(rest, Some(&zone_rest), rest_kind);
-            ops.extend(rest_ops);
-            for (a, b) in reached.z.iter_mut().zip(&reached_rest.z) {
-                *a = a.min(*b);
-            }
-        }
-    }
-    // An operation that found nothing to cut in its zone is left out.
-    ops.retain(|o| o.moves.len() > 1);
-    let unreachable = left_mask(&reached, &leftover_target, limit);
+    let Passes {
+        mut ops,
+        balls,
+        unreachable,
+    } = setup_passes(&f, (&rough, &finish, rest.as_ref()), m, opts, clear, limit);
 
     // Program, tool table, simulation, times.
     let mut tools: Vec<Tool> = Vec::new();
@@ -338,55 +477,19 @@ pub fn plan_piece(
     let header = ProgramHeader {
         piece: &piece.name,
         setup: &setup,
-        stock_mm: size,
+        stock_mm: f.size,
         safe_z: clear.safe_z,
     };
     let start = [0.0, 0.0, clear.safe_z];
-    let mut program = write_program(&header, &ops);
-    let (passes_sim, passes_log) = simulate_program(&program, &tools, &target, 0.0, start)?;
-    let mut sim = passes_sim.clone();
-    let mut scratch_log = passes_log.clone();
-    // Rest plunges where the passes still left material a cutter reaches.
-    let ball_tools: Vec<&Tool> = std::iter::once(&finish).chain(rest.as_ref()).collect();
-    let mut plunge_ops = Vec::new();
-    for tool in ball_tools.iter().rev() {
-        let dc = DropCutter::new(&mesh, CutterShape::Ball, tool.radius_mm);
-        let cl = ClSurface {
-            dc: &dc,
-            floor_z: floor(tool),
-            offset_z: 0.0,
-            within,
-        };
-        let pts = plunge_points(&sim, &leftover_target, limit, tool, &cl);
-        if !pts.is_empty() {
-            let passes: Vec<Vec<[f64; 3]>> = pts.into_iter().map(|p| vec![p]).collect();
-            let op = passes_operation(OperationKind::RestPlunge, tool, &cl, &passes, clear);
-            // What this tool's plunges leave is what the next tool sees
-            // (cut in memory here; the whole program is simulated from its
-            // text below).
-            cut(
-                &mut sim,
-                tool,
-                &segments(&op.moves, clear.safe_z),
-                &mut scratch_log,
-            );
-            plunge_ops.push(op);
-        }
-    }
-    // The program's own text is what is verified: its plunges are read
-    // back and simulated onto what its passes left.
-    let (mut sim, mut log) = (passes_sim, passes_log);
-    if !plunge_ops.is_empty() {
-        let passes = ops.len();
-        ops.extend(plunge_ops);
-        program = write_program(&header, &ops);
-        simulate_operations_from(&mut sim, &mut log, &program, &tools, start, passes)?;
-    }
+    let program = write_program(&header, &ops);
+    let (program, sim, log) = add_rest_plunges(
+        &f, &header, &mut ops, program, &tools, &balls, clear, limit, start,
+    )?;
     let verification = compare(
         &sim,
-        &target,
-        &leftover_target,
-        &mesh,
+        &f.target,
+        &f.leftover_target,
+        &f.mesh,
         &unreachable,
         limit,
         0.0,
@@ -399,8 +502,8 @@ pub fn plan_piece(
         mold_piece: piece.mold_piece.clone(),
         setup: piece.setup,
         side: piece.side.clone(),
-        stock_mm: size,
-        cavity_depth_mm: depth,
+        stock_mm: f.size,
+        cavity_depth_mm: f.depth,
         tool_table: tool_table(&tools),
         tools,
         operations,
@@ -410,22 +513,86 @@ pub fn plan_piece(
     })
 }
 
+/// Simulates `program` (the passes `ops`), adds rest plunges where the
+/// passes still left material a ball reaches (the smallest ball first),
+/// and returns the final program with its simulated stock and log: the
+/// program's own text is what is verified, its plunges read back and
+/// simulated onto what its passes left.
+// The frame, the program and its operations and tools, the balls, and the
+// settings of one setup's verification.
+#[allow(clippy::too_many_arguments)]
+fn add_rest_plunges(
+    f: &Frame,
+    header: &ProgramHeader,
+    ops: &mut Vec<Operation>,
+    program: String,
+    tools: &[Tool],
+    balls: &[(Ball, Option<Reach>)],
+    clear: Clearance,
+    limit: f64,
+    start: [f64; 3],
+) -> Result<(String, HeightGrid, SimulationLog), ToolpathError> {
+    let (passes_sim, passes_log) = simulate_program(&program, tools, &f.target, 0.0, start)?;
+    let mut sim = passes_sim.clone();
+    let mut scratch_log = passes_log.clone();
+    let mut plunge_ops = Vec::new();
+    for (ball, reach) in balls.iter().rev() {
+        let cl = ball.cl(f);
+        let computed;
+        let reach = match reach {
+            Some(r) => r,
+            None => {
+                computed = ball.reach(f);
+                &computed
+            }
+        };
+        let pts = plunge_points(&sim, &f.leftover_target, limit, ball.tool, reach);
+        if !pts.is_empty() {
+            let passes: Vec<Vec<[f64; 3]>> = pts.into_iter().map(|p| vec![p]).collect();
+            let op = passes_operation(OperationKind::RestPlunge, ball.tool, &cl, &passes, clear);
+            // What this tool's plunges leave is what the next tool sees
+            // (cut in memory here; the whole program is simulated from its
+            // text below).
+            cut(
+                &mut sim,
+                ball.tool,
+                &segments(&op.moves, clear.safe_z),
+                &mut scratch_log,
+            );
+            plunge_ops.push(op);
+        }
+    }
+    let (mut sim, mut log) = (passes_sim, passes_log);
+    if plunge_ops.is_empty() {
+        return Ok((program, sim, log));
+    }
+    let passes = ops.len();
+    ops.extend(plunge_ops);
+    let program = write_program(header, ops);
+    simulate_operations_from(&mut sim, &mut log, &program, tools, start, passes)?;
+    Ok((program, sim, log))
+}
+
 /// Where `tool` must plunge so that no cell the program left above
 /// `leftover_target` + `limit` stays there when the tool can reach it: for
 /// each such cell p, the cutter position q within a radius that the reach
 /// model takes (the least cl(q) + profile(|p − q|)), when that is within
 /// the limit. Positions on the grid's cell centres, in row order, each once.
+///
+/// `reach` is the tool's on the same grid: its cutter-location heights are
+/// the cl(q), and where its surface (that least value) is above the limit
+/// the cell needs no search.
 fn plunge_points(
     sim: &HeightGrid,
     leftover_target: &HeightGrid,
     limit: f64,
     tool: &Tool,
-    cl: &ClSurface,
+    reach: &Reach,
 ) -> Vec<[f64; 3]> {
     use std::collections::BTreeMap;
     let k = (tool.radius_mm / sim.cell_mm).floor() as i64;
     let (nx, ny) = (sim.nx as i64, sim.ny as i64);
-    let mut cl_at: BTreeMap<usize, f64> = BTreeMap::new();
+    let cl_at = &reach.cl.z;
     let mut chosen: BTreeMap<usize, f64> = BTreeMap::new();
     for j in 0..ny {
         for i in 0..nx {
@@ -433,6 +600,9 @@ fn plunge_points(
             let t = leftover_target.z[c];
             if !(t.is_finite() && sim.z[c] - t > limit) {
                 continue;
+            }
+            if reach.is_minimum_at(c) && reach.reached.z[c] > t + limit {
+                continue; // the least value below is the reach surface's
             }
             let mut best: Option<(f64, usize)> = None;
             for dj in -k..=k {
@@ -443,19 +613,14 @@ fn plunge_points(
                         continue;
                     }
                     let q = (jj * nx + ii) as usize;
-                    let z = *cl_at.entry(q).or_insert_with(|| {
-                        let (x, y) = sim.xy(ii as usize, jj as usize);
-                        cl.z(x, y)
-                    });
-                    let v = z + tool.profile_mm(d);
+                    let v = cl_at[q] + tool.profile_mm(d);
                     if best.is_none_or(|(b, _)| v < b) {
                         best = Some((v, q));
                     }
                 }
             }
-            if let Some((v, q)) = best.filter(|(v, _)| *v <= t + limit) {
-                let _ = v;
-                chosen.insert(q, cl_at[&q]);
+            if let Some((_, q)) = best.filter(|(v, _)| *v <= t + limit) {
+                chosen.insert(q, cl_at[q]);
             }
         }
     }

@@ -10,6 +10,26 @@ use super::height_grid::HeightGrid;
 use super::path::ClSurface;
 use rayon::prelude::*;
 
+/// What a cutter reaches over a grid: its exact cutter-location heights
+/// at the cell centres and the ideal surface they leave.
+#[derive(Debug, Clone)]
+pub struct Reach {
+    /// Cutter-location height at each cell centre, mm.
+    pub cl: HeightGrid,
+    /// The ideal machined surface, mm.
+    pub reached: HeightGrid,
+    /// The cells where `reached` is the disc minimum (`None`: all); on the
+    /// others it is the cutter-location height itself.
+    pub only: Option<Vec<bool>>,
+}
+
+impl Reach {
+    /// Whether `reached` holds the disc minimum at cell `c`.
+    pub fn is_minimum_at(&self, c: usize) -> bool {
+        self.only.as_ref().is_none_or(|m| m[c])
+    }
+}
+
 /// The ideal machined surface of `tool` over `grid`'s cells. With `only`,
 /// the surface is worked out on those cells alone (a further setup's zone)
 /// and elsewhere is the cutter-location height itself.
@@ -18,7 +38,7 @@ pub fn reachable_surface(
     tool: &Tool,
     cl: &ClSurface,
     only: Option<&[bool]>,
-) -> HeightGrid {
+) -> Reach {
     let mut clg = grid.clone();
     // Rows on the available cores: every cell is computed on its own, so
     // the result does not depend on the split.
@@ -31,26 +51,37 @@ pub fn reachable_surface(
                 *z = cl.z(x, y);
             }
         });
+    let reached = disc_minimum(&clg, tool, only);
+    Reach {
+        cl: clg,
+        reached,
+        only: only.map(<[bool]>::to_vec),
+    }
+}
+
+/// `M(p) = min over |p − q| ≤ R of (CL(q) + b(|p − q|))` over the cells
+/// of `clg` (on `only`'s alone when given; elsewhere CL itself).
+fn disc_minimum(clg: &HeightGrid, tool: &Tool, only: Option<&[bool]>) -> HeightGrid {
     let r = tool.radius_mm;
-    let k = (r / grid.cell_mm).floor() as i64;
+    let k = (r / clg.cell_mm).floor() as i64;
     let mut disc: Vec<(i64, i64, f64)> = Vec::new();
     for dj in -k..=k {
         for di in -k..=k {
-            let d = ((di * di + dj * dj) as f64).sqrt() * grid.cell_mm;
+            let d = ((di * di + dj * dj) as f64).sqrt() * clg.cell_mm;
             if d <= r {
                 disc.push((di, dj, tool.profile_mm(d)));
             }
         }
     }
-    let (nx, ny) = (grid.nx as i64, grid.ny as i64);
-    let mut out = grid.clone();
+    let (nx, ny) = (clg.nx as i64, clg.ny as i64);
+    let mut out = clg.clone();
     out.z
-        .par_chunks_mut(grid.nx)
+        .par_chunks_mut(clg.nx)
         .enumerate()
         .for_each(|(j, row)| {
             let j = j as i64;
             for (i, z) in row.iter_mut().enumerate() {
-                let cell = j as usize * grid.nx + i;
+                let cell = j as usize * clg.nx + i;
                 if only.is_some_and(|m| !m[cell]) {
                     *z = clg.z[cell];
                     continue;

@@ -9,10 +9,11 @@
 //! raster's stepover is set for slopes up to 45°, the levels' spacing for
 //! slopes above it.
 
+use super::height_grid::HeightGrid;
 use super::path::ClSurface;
 use super::roughing::spaced;
 use rayon::prelude::*;
-use std::collections::HashMap;
+use std::collections::{HashMap, HashSet};
 
 /// How close a contour point is placed to the exact crossing, mm.
 pub const BISECTION_MM: f64 = 1e-4;
@@ -47,12 +48,29 @@ impl ClGrid {
 
 /// Point on the edge from a to b (heights za ≤ level < zb or the reverse)
 /// where the tool at `level` just clears the surface.
-fn crossing(cl: &ClSurface, a: [f64; 2], b: [f64; 2], za: f64, level: f64) -> [f64; 3] {
+///
+/// `memo` holds the heights already found on this edge: the bisection's
+/// midpoints are the nodes of one binary tree over the edge whatever the
+/// level (a midpoint is the same sum of the same two ends either way
+/// round), so the levels crossing one edge (a cliff of the cutter-location
+/// surface is crossed by all of them) share its evaluations, and each
+/// level's point is the one it would find alone.
+fn crossing(
+    cl: &ClSurface,
+    a: [f64; 2],
+    b: [f64; 2],
+    za: f64,
+    level: f64,
+    memo: &mut HashMap<[u64; 2], f64>,
+) -> [f64; 3] {
     // Keep `safe` at a height not above the level.
     let (mut safe, mut over) = if za <= level { (a, b) } else { (b, a) };
     while ((over[0] - safe[0]).powi(2) + (over[1] - safe[1]).powi(2)).sqrt() > BISECTION_MM {
         let m = [0.5 * (safe[0] + over[0]), 0.5 * (safe[1] + over[1])];
-        if cl.z(m[0], m[1]) <= level {
+        let z = *memo
+            .entry([m[0].to_bits(), m[1].to_bits()])
+            .or_insert_with(|| cl.z(m[0], m[1]));
+        if z <= level {
             safe = m;
         } else {
             over = m;
@@ -63,7 +81,19 @@ fn crossing(cl: &ClSurface, a: [f64; 2], b: [f64; 2], za: f64, level: f64) -> [f
 
 /// The waterline polylines at levels spaced at most `dz` between the
 /// grid's lowest and highest heights.
-pub fn waterlines(cl: &ClSurface, grid: &ClGrid, dz: f64) -> Vec<Vec<[f64; 3]>> {
+///
+/// With `kept`, the caller keeps only the points of the polylines that lie
+/// in `kept`'s cells (and the points a mask inserts along their moves):
+/// a crossing is then placed exactly only on the edges of the grid cells
+/// that can hold such a point, elsewhere at its edge's midpoint. The
+/// polylines are chained as before and every point that can be kept is
+/// the exact one, so what is kept is the same as without `kept`.
+pub fn waterlines(
+    cl: &ClSurface,
+    grid: &ClGrid,
+    dz: f64,
+    kept: Option<(&HeightGrid, &[bool])>,
+) -> Vec<Vec<[f64; 3]>> {
     let lo = grid.z.iter().copied().fold(f64::INFINITY, f64::min);
     let hi = grid.z.iter().copied().fold(f64::NEG_INFINITY, f64::max);
     // NaN heights give no levels.
@@ -85,12 +115,93 @@ pub fn waterlines(cl: &ClSurface, grid: &ClGrid, dz: f64) -> Vec<Vec<[f64; 3]>> 
     );
     levels.sort_by(|a, b| b.total_cmp(a));
     levels.dedup_by(|a, b| (*a - *b).abs() < 1e-6);
-    // Levels on the available cores, kept in order.
-    let per_level: Vec<Vec<Vec<[f64; 3]>>> = levels
+    let steep = steep_cells(grid);
+    let exact = kept.map(|(g, m)| cells_near(grid, g, m));
+    let exact = exact.as_deref();
+    // Levels on the available cores, kept in order: the segments of each
+    // and the crossings it needs; then the crossings edge by edge, each
+    // edge's levels together; then each level's polylines.
+    let cells: Vec<LevelCells> = levels
         .par_iter()
-        .map(|&level| level_contours(cl, grid, level))
+        .map(|&level| level_cells(grid, &steep, exact, level))
+        .collect();
+    let mut wanted: Vec<(usize, usize, usize)> = Vec::new();
+    for (l, c) in cells.iter().enumerate() {
+        for (k, x) in c.crossings.iter().enumerate() {
+            if x.exact {
+                wanted.push((x.edge, l, k));
+            }
+        }
+    }
+    wanted.sort_unstable();
+    let mut groups: Vec<&[(usize, usize, usize)]> = Vec::new();
+    let mut rest = wanted.as_slice();
+    while let Some(&(edge, _, _)) = rest.first() {
+        let n = rest.iter().take_while(|w| w.0 == edge).count();
+        let (g, r) = rest.split_at(n);
+        groups.push(g);
+        rest = r;
+    }
+    let placed: Vec<Vec<(usize, usize, [f64; 3])>> = groups
+        .par_iter()
+        .map(|g| {
+            let mut memo = HashMap::new();
+            g.iter()
+                .map(|&(_, l, k)| {
+                    let x = &cells[l].crossings[k];
+                    let p = crossing(cl, x.a, x.b, x.za, levels[l], &mut memo);
+                    (l, k, p)
+                })
+                .collect()
+        })
+        .collect();
+    let mut points: Vec<Vec<[f64; 3]>> = cells
+        .iter()
+        .zip(&levels)
+        .map(|(c, &level)| {
+            c.crossings
+                .iter()
+                .map(|x| {
+                    // No point near this edge is kept.
+                    [0.5 * (x.a[0] + x.b[0]), 0.5 * (x.a[1] + x.b[1]), level]
+                })
+                .collect()
+        })
+        .collect();
+    for (l, k, p) in placed.into_iter().flatten() {
+        points[l][k] = p;
+    }
+    let per_level: Vec<Vec<Vec<[f64; 3]>>> = cells
+        .par_iter()
+        .zip(points.par_iter())
+        .map(|(c, pts)| {
+            let by_edge: HashMap<usize, [f64; 3]> = c
+                .crossings
+                .iter()
+                .zip(pts)
+                .map(|(x, &p)| (x.edge, p))
+                .collect();
+            chain(&c.segments, &by_edge)
+        })
         .collect();
     per_level.into_iter().flatten().collect()
+}
+
+/// One crossing a level needs: on grid edge `edge`, from node `a` (height
+/// `za`) to node `b`; placed by bisection when `exact`.
+struct Crossing {
+    edge: usize,
+    a: [f64; 2],
+    b: [f64; 2],
+    za: f64,
+    exact: bool,
+}
+
+/// The segments of one level (pairs of edge keys) and the crossings on
+/// their edges, each edge once.
+struct LevelCells {
+    segments: Vec<(usize, usize)>,
+    crossings: Vec<Crossing>,
 }
 
 /// How far above a flat floor its wall-foot contour runs, mm.
@@ -126,13 +237,13 @@ fn flat_heights(grid: &ClGrid) -> Vec<f64> {
     out
 }
 
-/// Edge key: horizontal edge (i, j)-(i+1, j) is 2 (j nx + i), vertical
-/// (i, j)-(i, j+1) is 2 (j nx + i) + 1.
-fn level_contours(cl: &ClSurface, grid: &ClGrid, level: f64) -> Vec<Vec<[f64; 3]>> {
-    let nx = grid.xs.len();
-    let ny = grid.ys.len();
-    let mut segments: Vec<(usize, usize)> = Vec::new();
-    let mut points: HashMap<usize, [f64; 3]> = HashMap::new();
+/// The grid cells whose surface slope exceeds 1 (45°), row-major: the
+/// raster covers the shallower ones, so no level keeps a segment there.
+/// Each with its corner heights (bottom-left, bottom-right, top-right,
+/// top-left).
+fn steep_cells(grid: &ClGrid) -> Vec<(usize, usize, [f64; 4])> {
+    let (nx, ny) = (grid.xs.len(), grid.ys.len());
+    let mut out = Vec::new();
     for j in 0..ny - 1 {
         for i in 0..nx - 1 {
             let c = [
@@ -141,55 +252,141 @@ fn level_contours(cl: &ClSurface, grid: &ClGrid, level: f64) -> Vec<Vec<[f64; 3]
                 grid.at(i + 1, j + 1),
                 grid.at(i, j + 1),
             ];
-            let above: Vec<bool> = c.iter().map(|&z| z > level).collect();
-            let n_above = above.iter().filter(|&&a| a).count();
-            if n_above == 0 || n_above == 4 {
-                continue;
-            }
             let (hx, hy) = (grid.xs[i + 1] - grid.xs[i], grid.ys[j + 1] - grid.ys[j]);
             let gx = 0.5 * ((c[1] - c[0]) + (c[2] - c[3])) / hx;
             let gy = 0.5 * ((c[3] - c[0]) + (c[2] - c[1])) / hy;
             if gx * gx + gy * gy <= 1.0 {
                 continue; // shallow: the raster covers it
             }
-            // Cell edges in order: bottom, right, top, left.
-            let edges = [
-                2 * (j * nx + i),
-                2 * (j * nx + i + 1) + 1,
-                2 * ((j + 1) * nx + i),
-                2 * (j * nx + i) + 1,
-            ];
-            let crossed: Vec<usize> = (0..4).filter(|&e| above[e] != above[(e + 1) % 4]).collect();
-            let pairs: Vec<(usize, usize)> = if crossed.len() == 2 {
-                vec![(crossed[0], crossed[1])]
-            } else {
-                // Saddle: pair by the centre's side.
-                let centre = 0.25 * c.iter().sum::<f64>() > level;
-                if centre == above[0] {
-                    vec![(0, 1), (2, 3)]
-                } else {
-                    vec![(3, 0), (1, 2)]
-                }
-            };
-            let corner = |k: usize| -> [f64; 2] {
-                match k {
-                    0 => [grid.xs[i], grid.ys[j]],
-                    1 => [grid.xs[i + 1], grid.ys[j]],
-                    2 => [grid.xs[i + 1], grid.ys[j + 1]],
-                    _ => [grid.xs[i], grid.ys[j + 1]],
-                }
-            };
-            for &e in &crossed {
-                points
-                    .entry(edges[e])
-                    .or_insert_with(|| crossing(cl, corner(e), corner((e + 1) % 4), c[e], level));
-            }
-            for (a, b) in pairs {
-                segments.push((edges[a], edges[b]));
-            }
+            out.push((i, j, c));
         }
     }
-    chain(&segments, &points)
+    out
+}
+
+/// Per grid cell (row-major, `nx − 1` by `ny − 1`): can a point inside it
+/// fall in one of `mask`'s cells (of `g`)? A point takes its nearest mask cell, and
+/// rounding is monotone, so the cells a grid cell's points can take span
+/// the rounded indices of its corners.
+fn cells_near(grid: &ClGrid, g: &HeightGrid, mask: &[bool]) -> Vec<bool> {
+    let index = |v: f64, v0: f64, n: usize| {
+        ((v - v0) / g.cell_mm).round().clamp(0.0, n as f64 - 1.0) as usize
+    };
+    // Prefix sums of the mask: any cell in a rectangle in O(1).
+    let w = g.nx + 1;
+    let mut sum = vec![0u32; w * (g.ny + 1)];
+    for j in 0..g.ny {
+        for i in 0..g.nx {
+            sum[(j + 1) * w + i + 1] = sum[j * w + i + 1] + sum[(j + 1) * w + i] - sum[j * w + i]
+                + u32::from(mask[j * g.nx + i]);
+        }
+    }
+    let (nx, ny) = (grid.xs.len(), grid.ys.len());
+    let mut out = Vec::with_capacity((nx - 1) * (ny - 1));
+    for j in 0..ny - 1 {
+        let (j0, j1) = (
+            index(grid.ys[j], g.y0, g.ny),
+            index(grid.ys[j + 1], g.y0, g.ny),
+        );
+        for i in 0..nx - 1 {
+            let (i0, i1) = (
+                index(grid.xs[i], g.x0, g.nx),
+                index(grid.xs[i + 1], g.x0, g.nx),
+            );
+            let n = sum[(j1 + 1) * w + i1 + 1] + sum[j0 * w + i0]
+                - sum[j0 * w + i1 + 1]
+                - sum[(j1 + 1) * w + i0];
+            out.push(n > 0);
+        }
+    }
+    out
+}
+
+/// The segments of one level over the steep cells. Edge key: horizontal
+/// edge (i, j)-(i+1, j) is 2 (j nx + i), vertical (i, j)-(i, j+1) is
+/// 2 (j nx + i) + 1. With `exact` (per grid cell), a crossing is bisected
+/// only on an edge of a marked cell.
+fn level_cells(
+    grid: &ClGrid,
+    steep: &[(usize, usize, [f64; 4])],
+    exact: Option<&[bool]>,
+    level: f64,
+) -> LevelCells {
+    let nx = grid.xs.len();
+    let ny = grid.ys.len();
+    let marked =
+        |i: usize, j: usize| i < nx - 1 && j < ny - 1 && exact.is_none_or(|m| m[j * (nx - 1) + i]);
+    let mut segments: Vec<(usize, usize)> = Vec::new();
+    let mut crossings: Vec<Crossing> = Vec::new();
+    let mut seen: HashSet<usize> = HashSet::new();
+    for &(i, j, c) in steep {
+        let above = c.map(|z| z > level);
+        let n_above = above.iter().filter(|&&a| a).count();
+        if n_above == 0 || n_above == 4 {
+            continue;
+        }
+        // Cell edges in order: bottom, right, top, left.
+        let edges = [
+            2 * (j * nx + i),
+            2 * (j * nx + i + 1) + 1,
+            2 * ((j + 1) * nx + i),
+            2 * (j * nx + i) + 1,
+        ];
+        // The cell on the other side of each edge (wrapping below 0 to a
+        // cell that is not on the grid).
+        let other = [
+            (i, j.wrapping_sub(1)),
+            (i + 1, j),
+            (i, j + 1),
+            (i.wrapping_sub(1), j),
+        ];
+        let mut crossed = [0usize; 4];
+        let mut n_crossed = 0;
+        for e in 0..4 {
+            if above[e] != above[(e + 1) % 4] {
+                crossed[n_crossed] = e;
+                n_crossed += 1;
+            }
+        }
+        let crossed = &crossed[..n_crossed];
+        let pairs: &[(usize, usize)] = if crossed.len() == 2 {
+            &[(crossed[0], crossed[1])]
+        } else {
+            // Saddle: pair by the centre's side.
+            let centre = 0.25 * c.iter().sum::<f64>() > level;
+            if centre == above[0] {
+                &[(0, 1), (2, 3)]
+            } else {
+                &[(3, 0), (1, 2)]
+            }
+        };
+        let corner = |k: usize| -> [f64; 2] {
+            match k {
+                0 => [grid.xs[i], grid.ys[j]],
+                1 => [grid.xs[i + 1], grid.ys[j]],
+                2 => [grid.xs[i + 1], grid.ys[j + 1]],
+                _ => [grid.xs[i], grid.ys[j + 1]],
+            }
+        };
+        for &e in crossed {
+            if seen.insert(edges[e]) {
+                crossings.push(Crossing {
+                    edge: edges[e],
+                    a: corner(e),
+                    b: corner((e + 1) % 4),
+                    za: c[e],
+                    exact: marked(i, j) || marked(other[e].0, other[e].1),
+                });
+            }
+        }
+        for &(a, b) in pairs {
+            segments.push((edges[a], edges[b]));
+        }
+    }
+    LevelCells {
+        segments,
+        crossings,
+    }
 }
 
 /// Joins segments sharing an edge key into polylines.
