@@ -35,6 +35,30 @@ struct Tri {
     lo: [f64; 2],
     hi: [f64; 2],
     zmax: f64,
+    /// Per edge (from corner k to k + 1), what the ball's edge case needs.
+    edges: [Edge; 3],
+}
+
+/// An edge's (x, y) length, unit direction, slope and √(1 + slope²),
+/// worked out once (the same expressions a query would evaluate).
+#[derive(Debug, Clone, Copy)]
+struct Edge {
+    l: f64,
+    ex: f64,
+    ey: f64,
+    m: f64,
+    k: f64,
+}
+
+impl Edge {
+    fn new(a: [f64; 3], b: [f64; 3]) -> Edge {
+        let (ux, uy) = (b[0] - a[0], b[1] - a[1]);
+        let l = (ux * ux + uy * uy).sqrt();
+        let (ex, ey) = (ux / l, uy / l);
+        let m = (b[2] - a[2]) / l;
+        let k = (1.0 + m * m).sqrt();
+        Edge { l, ex, ey, m, k }
+    }
 }
 
 /// A mesh prepared for drop-cutter queries with one cutter.
@@ -77,6 +101,11 @@ impl DropCutter {
                 lo: [a.x.min(b.x).min(c.x), a.y.min(b.y).min(c.y)],
                 hi: [a.x.max(b.x).max(c.x), a.y.max(b.y).max(c.y)],
                 zmax: a.z.max(b.z).max(c.z),
+                edges: [
+                    Edge::new(p[0], p[1]),
+                    Edge::new(p[1], p[2]),
+                    Edge::new(p[2], p[0]),
+                ],
             });
         }
         let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
@@ -260,14 +289,11 @@ fn ball_contact(t: &Tri, x: f64, y: f64, r: f64) -> f64 {
             best = best.max(v[2] + (r2 - d2).sqrt());
         }
     }
-    for e in 0..3 {
-        let (a, b) = (t.p[e], t.p[(e + 1) % 3]);
-        let (ux, uy) = (b[0] - a[0], b[1] - a[1]);
-        let l = (ux * ux + uy * uy).sqrt();
+    for (e, &Edge { l, ex, ey, m, k }) in t.edges.iter().enumerate() {
+        let a = t.p[e];
         if l < 1e-12 {
             continue; // vertical edge: its ends are vertices
         }
-        let (ex, ey) = (ux / l, uy / l);
         // Position of (x, y) along the edge and its distance off the line.
         let s0 = (x - a[0]) * ex + (y - a[1]) * ey;
         let d = (x - a[0]) * ey - (y - a[1]) * ex;
@@ -278,8 +304,6 @@ fn ball_contact(t: &Tri, x: f64, y: f64, r: f64) -> f64 {
         // rc around (s0, zc); the edge is z = a.z + m s. Tangency: contact at
         // s = s0 + rc m / √(1 + m²), centre at a.z + m s0 + rc √(1 + m²).
         let rc = (r2 - d * d).sqrt();
-        let m = (b[2] - a[2]) / l;
-        let k = (1.0 + m * m).sqrt();
         let sc = s0 + rc * m / k;
         if (0.0..=l).contains(&sc) {
             best = best.max(a[2] + m * s0 + rc * k);

@@ -147,7 +147,10 @@ pub fn cut(stock: &mut HeightGrid, tool: &Tool, segments: &[Segment], log: &mut 
 /// move's swept disc (the capsule round its (x, y) line), and skips the
 /// cells already at or below the lowest the cutter could reach in that
 /// row (its lowest tip height plus its profile at the row's distance from
-/// the move), which the move cannot lower.
+/// the move), which the move cannot lower; a ball's cell is then held to
+/// the same bound at the cell's own (x, y) distance from the move (a
+/// short move's end discs are most of its capsule, where that distance is
+/// far above the row's).
 fn cut_band(
     g: &HeightGrid,
     j_first: usize,
@@ -184,6 +187,11 @@ fn cut_band(
                     continue;
                 }
                 let cx = g.x0 + i as f64 * g.cell_mm;
+                if tool.shape == CutterShape::Ball
+                    && *h <= z_low + tool.profile_mm(nearest(s, cx, cy)) - ROW_PAD_MM
+                {
+                    continue; // the same bound at the cell's own distance
+                }
                 if let Some(z) = lowest_over(tool.shape, r, s, cx, cy) {
                     if s.rapid {
                         worst[k] = worst[k].max(*h - z);
@@ -195,6 +203,19 @@ fn cut_band(
         }
     }
     worst
+}
+
+/// Least (x, y) distance from (cx, cy) to the move's (x, y) line, mm.
+fn nearest(s: &Segment, cx: f64, cy: f64) -> f64 {
+    let (ux, uy) = (s.to[0] - s.from[0], s.to[1] - s.from[1]);
+    let (dx, dy) = (cx - s.from[0], cy - s.from[1]);
+    let a = ux * ux + uy * uy;
+    let t = if a > 0.0 {
+        ((ux * dx + uy * dy) / a).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    ((dx - t * ux).powi(2) + (dy - t * uy).powi(2)).sqrt()
 }
 
 /// Margin of the cullings in [`cut_band`], mm: far above rounding, far
