@@ -73,6 +73,12 @@ fn disc_minimum(clg: &HeightGrid, tool: &Tool, only: Option<&[bool]>) -> HeightG
             }
         }
     }
+    // Nearest first: once an offset's profile plus the least height under
+    // the disc's square reaches the minimum so far, no later offset (a
+    // larger profile over a height at least that least) can lower it, so
+    // the scan stops there with the minimum it would end with.
+    disc.sort_by(|a, b| a.2.total_cmp(&b.2));
+    let low = square_minimum(clg, k as usize);
     let (nx, ny) = (clg.nx as i64, clg.ny as i64);
     let mut out = clg.clone();
     out.z
@@ -88,7 +94,11 @@ fn disc_minimum(clg: &HeightGrid, tool: &Tool, only: Option<&[bool]>) -> HeightG
                 }
                 let i = i as i64;
                 let mut m = f64::INFINITY;
+                let least = low[cell];
                 for &(di, dj, b) in &disc {
+                    if b + least >= m {
+                        break;
+                    }
                     let (ii, jj) = (i + di, j + dj);
                     if ii >= 0 && jj >= 0 && ii < nx && jj < ny {
                         m = m.min(clg.z[(jj * nx + ii) as usize] + b);
@@ -97,6 +107,30 @@ fn disc_minimum(clg: &HeightGrid, tool: &Tool, only: Option<&[bool]>) -> HeightG
                 *z = m;
             }
         });
+    out
+}
+
+/// The least of `g`'s heights over the square of cells within `k` of each
+/// cell (clipped to the grid), row-major.
+fn square_minimum(g: &HeightGrid, k: usize) -> Vec<f64> {
+    let (nx, ny) = (g.nx, g.ny);
+    let mut rows = vec![0.0; nx * ny];
+    for j in 0..ny {
+        for i in 0..nx {
+            rows[j * nx + i] = g.z[j * nx + i.saturating_sub(k)..=j * nx + (i + k).min(nx - 1)]
+                .iter()
+                .copied()
+                .fold(f64::INFINITY, f64::min);
+        }
+    }
+    let mut out = vec![0.0; nx * ny];
+    for j in 0..ny {
+        for i in 0..nx {
+            out[j * nx + i] = (j.saturating_sub(k)..=(j + k).min(ny - 1))
+                .map(|jj| rows[jj * nx + i])
+                .fold(f64::INFINITY, f64::min);
+        }
+    }
     out
 }
 

@@ -147,7 +147,8 @@ pub fn cut(stock: &mut HeightGrid, tool: &Tool, segments: &[Segment], log: &mut 
 /// move's swept disc (the capsule round its (x, y) line), and skips the
 /// cells already at or below the lowest the cutter could reach in that
 /// row (its lowest tip height plus its profile at the row's distance from
-/// the move), which the move cannot lower; a ball's cell is then held to
+/// the move), which the move cannot lower (a run of cells whose highest is
+/// at or below that is skipped whole); a ball's cell is then held to
 /// the same bound at the cell's own (x, y) distance from the move (a
 /// short move's end discs are most of its capsule, where that distance is
 /// far above the row's).
@@ -161,6 +162,16 @@ fn cut_band(
     let r = tool.radius_mm;
     let nx = g.nx;
     let j_last = j_first + rows.len() / nx - 1;
+    // The highest cell of each run of BLOCK cells of a row, kept exact as
+    // cells are lowered: a run at or below a row's bound is skipped whole.
+    let blocks = nx.div_ceil(BLOCK);
+    let mut top: Vec<f64> = rows
+        .chunks(nx)
+        .flat_map(|row| {
+            row.chunks(BLOCK)
+                .map(|b| b.iter().copied().fold(f64::NEG_INFINITY, f64::max))
+        })
+        .collect();
     let mut worst = vec![0.0f64; segments.len()];
     for (k, s) in segments.iter().enumerate() {
         let (ya, yb) = (s.from[1].min(s.to[1]), s.from[1].max(s.to[1]));
@@ -181,29 +192,44 @@ fn cut_band(
             // for the rounding of the exact evaluation.
             let floor = z_low + tool.profile_mm(dy) - ROW_PAD_MM;
             let row = (j - j_first) * nx;
-            for i in i0..=i1 {
-                let h = &mut rows[row + i];
-                if *h <= floor {
+            let row_top = &mut top[(j - j_first) * blocks..(j - j_first + 1) * blocks];
+            for b in i0 / BLOCK..=i1 / BLOCK {
+                if row_top[b] <= floor {
                     continue;
                 }
-                let cx = g.x0 + i as f64 * g.cell_mm;
-                if tool.shape == CutterShape::Ball
-                    && *h <= z_low + tool.profile_mm(nearest(s, cx, cy)) - ROW_PAD_MM
-                {
-                    continue; // the same bound at the cell's own distance
-                }
-                if let Some(z) = lowest_over(tool.shape, r, s, cx, cy) {
-                    if s.rapid {
-                        worst[k] = worst[k].max(*h - z);
-                    } else if z < *h {
-                        *h = z;
+                let mut lowered = false;
+                for i in i0.max(b * BLOCK)..=i1.min(b * BLOCK + BLOCK - 1) {
+                    let h = &mut rows[row + i];
+                    if *h <= floor {
+                        continue;
                     }
+                    let cx = g.x0 + i as f64 * g.cell_mm;
+                    if tool.shape == CutterShape::Ball
+                        && *h <= z_low + tool.profile_mm(nearest(s, cx, cy)) - ROW_PAD_MM
+                    {
+                        continue; // the same bound at the cell's own distance
+                    }
+                    if let Some(z) = lowest_over(tool.shape, r, s, cx, cy) {
+                        if s.rapid {
+                            worst[k] = worst[k].max(*h - z);
+                        } else if z < *h {
+                            *h = z;
+                            lowered = true;
+                        }
+                    }
+                }
+                if lowered {
+                    let run = &rows[row + b * BLOCK..row + (b * BLOCK + BLOCK).min(nx)];
+                    row_top[b] = run.iter().copied().fold(f64::NEG_INFINITY, f64::max);
                 }
             }
         }
     }
     worst
 }
+
+/// Cells of a row whose highest [`cut_band`] keeps.
+const BLOCK: usize = 8;
 
 /// Least (x, y) distance from (cx, cy) to the move's (x, y) line, mm.
 fn nearest(s: &Segment, cx: f64, cy: f64) -> f64 {
