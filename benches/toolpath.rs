@@ -24,15 +24,9 @@ const BALL_DIAMETER_MM: f64 = 6.35;
 
 /// Every setup of every milled mold piece of the reference design.
 fn reference_pieces() -> Vec<PieceToMachine> {
-    let cat = load_builtin().unwrap();
-    let d = modgen::design::resolve(&Default::default(), &cat).unwrap();
-    let parts = modgen::parts::build_module(&d).unwrap();
-    let opts = modgen::molds::MoldOptions {
-        run_checks: false,
-        ..Default::default()
-    };
-    let set = modgen::molds::build_molds(&d, &parts, &opts).unwrap();
-    modgen::toolpath::pieces_from_molds(&set, &d.tooling_material.name)
+    modgen::toolpath::reference::reference_mold_setups()
+        .unwrap()
+        .1
 }
 
 /// The throughput piece in its work frame (stock corner at the origin,

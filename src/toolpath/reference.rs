@@ -1,6 +1,6 @@
-//! A closed-form piece for the toolpath tests: a block with a rounded
-//! pocket, whose every program result can be judged by hand (the mold
-//! pieces themselves come from the molds stage).
+//! Pieces for the toolpath tests and benchmark: a closed-form block with a
+//! rounded pocket, whose every program result can be judged by hand, and
+//! the reference design's mold pieces as the build programs them.
 
 use super::PieceToMachine;
 use crate::geometry::{cuboid, difference, rounded_box, Axis, GeometryError};
@@ -23,4 +23,22 @@ pub fn pocket_block() -> Result<PieceToMachine, GeometryError> {
         [60.0, 40.0, 20.0],
         "tooling-board-md",
     ))
+}
+
+/// The reference design's mold set (the built-in catalog's defaults, molds
+/// built without their checks) and every setup of its milled pieces in
+/// their machining frames: what `modgen build` programs.
+pub fn reference_mold_setups(
+) -> Result<(crate::molds::MoldSet, Vec<PieceToMachine>), Box<dyn std::error::Error + Send + Sync>>
+{
+    let cat = crate::catalog::load_builtin()?;
+    let d = crate::design::resolve(&Default::default(), &cat)?;
+    let parts = crate::parts::build_module(&d)?;
+    let opts = crate::molds::MoldOptions {
+        run_checks: false,
+        ..Default::default()
+    };
+    let set = crate::molds::build_molds(&d, &parts, &opts)?;
+    let pieces = super::pieces_from_molds(&set, &d.tooling_material.name);
+    Ok((set, pieces))
 }

@@ -54,16 +54,7 @@ pub fn reference_mold_setups() -> (
     modgen::molds::MoldSet,
     Vec<modgen::toolpath::PieceToMachine>,
 ) {
-    let cat = modgen::catalog::load_builtin().unwrap();
-    let d = modgen::design::resolve(&Default::default(), &cat).unwrap();
-    let parts = modgen::parts::build_module(&d).unwrap();
-    let opts = modgen::molds::MoldOptions {
-        run_checks: false,
-        ..Default::default()
-    };
-    let set = modgen::molds::build_molds(&d, &parts, &opts).unwrap();
-    let pieces = modgen::toolpath::pieces_from_molds(&set, &d.tooling_material.name);
-    (set, pieces)
+    modgen::toolpath::reference::reference_mold_setups().unwrap()
 }
 
 /// A tool the tests need; `.ci/setup` installs it.
