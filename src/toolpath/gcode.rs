@@ -33,14 +33,23 @@ pub struct ProgramHeader<'a> {
 /// formatter of `{:.4}` took a tenth of the toolpath stage), so "-0.0000"
 /// cannot occur and equal inputs print equally.
 fn num(v: f64) -> String {
+    let mut s = String::new();
+    put_num(&mut s, v);
+    s
+}
+
+/// Appends [`num`]`(v)` to `out` (no string of its own: a program writes
+/// millions).
+fn put_num(out: &mut String, v: f64) {
     // 1e-4 mm steps fit an i64 far beyond any machine's travel.
     if !v.is_finite() || v.abs() > 1e12 {
-        return format!("{v}");
+        let _ = write!(out, "{v}");
+        return;
     }
     let steps = (v * 1e4).round() as i64;
     let sign = if steps < 0 { "-" } else { "" };
     let a = steps.unsigned_abs();
-    format!("{sign}{}.{:04}", a / 10_000, a % 10_000)
+    let _ = write!(out, "{sign}{}.{:04}", a / 10_000, a % 10_000);
 }
 
 /// The program text for `ops`, in the order given.
@@ -91,15 +100,17 @@ pub fn write_program(h: &ProgramHeader, ops: &[Operation]) -> String {
         }
         let mut feed: Option<f64> = None;
         for m in &op.moves {
-            let xyz = format!("X{} Y{} Z{}", num(m.to[0]), num(m.to[1]), num(m.to[2]));
-            if m.rapid {
-                let _ = writeln!(g, "G0 {xyz}");
-            } else if feed != Some(m.feed_mm_per_min) {
+            g.push_str(if m.rapid { "G0 X" } else { "G1 X" });
+            put_num(&mut g, m.to[0]);
+            g.push_str(" Y");
+            put_num(&mut g, m.to[1]);
+            g.push_str(" Z");
+            put_num(&mut g, m.to[2]);
+            if !m.rapid && feed != Some(m.feed_mm_per_min) {
                 feed = Some(m.feed_mm_per_min);
-                let _ = writeln!(g, "G1 {xyz} F{:.1}", m.feed_mm_per_min);
-            } else {
-                let _ = writeln!(g, "G1 {xyz}");
+                let _ = write!(g, " F{:.1}", m.feed_mm_per_min);
             }
+            g.push('\n');
         }
     }
     let _ = writeln!(g, "M5");
