@@ -260,8 +260,11 @@ fn a_suggested_servo_built_on_its_own_passes_its_own_verdict() {
         "{:?}",
         mega.reasons
     );
-    // As strong as the mega servo, but its tall case breaks design checks
-    // the hs55 passes: rejected, naming them, its own verdict aside.
+    // As strong as the mega servo in a tall standard case: the layout
+    // raises its pitch lever until its linkage drives the range (issue 9),
+    // so the linkage rows pass, but its stall torque breaks the casing as
+    // the mega servo's does: rejected, naming the structural rows, its own
+    // verdict aside.
     let tall = fixes
         .servos
         .iter()
@@ -272,7 +275,8 @@ fn a_suggested_servo_built_on_its_own_passes_its_own_verdict() {
     assert!(
         tall.reasons
             .iter()
-            .any(|r| r.starts_with("check linkage_pitch_")),
+            .any(|r| r.starts_with("check structure_"))
+            && !tall.reasons.iter().any(|r| r.starts_with("check linkage_")),
         "{:?}",
         tall.reasons
     );

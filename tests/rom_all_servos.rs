@@ -1,13 +1,9 @@
-//! Range of motion for every catalog servo (issue 9): each micro hobby servo
-//! (up to 20 g, PWM) in the built-in catalog that resolves into a module (fits the
-//! width limit) must
-//! pass the range-of-motion sweeps (both axes both ways, the four corners),
-//! the linkage rows (servo travel, transmission angle, toggle points) and
-//! the wall rows, not only the reference hs55. The other classes (mini,
-//! standard and serial-bus servos, whose cases are taller or screwed
-//! through the case instead of ears) build, but their taller cases break
-//! these rows in this layout: that is reported by the checks and keeps them
-//! out of the fixes (`tests/loop_verdict.rs`), and is asserted here too.
+//! Range of motion for every catalog servo (issue 9): every servo in the
+//! built-in catalog that resolves into a module (fits the width limit), of
+//! every class (micro, mini and standard PWM servos, serial-bus servos),
+//! must pass the range-of-motion sweeps (both axes both ways, the four
+//! corners), the linkage rows (servo travel, transmission angle, toggle
+//! points) and the wall and clearance rows, not only the reference hs55.
 //!
 //! A short servo used to stand on the pocket floor with its horn low, so
 //! the pitch rod sloped down from the horn and met casing 2's upper lug when
@@ -15,31 +11,33 @@
 //! and a narrow one left a web under a wall between its pocket and the rod
 //! notch (hs40, 0.46 mm). The pitch servo now hangs as high as its rod
 //! needs (`parts::layout`), the horn never above the casing top.
-
+//!
+//! A tall servo (mg92b's 31.5 mm case, the standard and serial servos) used
+//! to hold its horn high above the lever ball: the pitch rod ran steeply
+//! down (transmission angle 14-19 deg at +45 deg, the servo past its travel
+//! at -45, the rod through the case's near end), the tall bodies' top edges
+//! met when the joint pitched up, the horns' square ends swept out of their
+//! recesses, and a serial servo's ±60 deg horn sweep notched casing 2's
+//! pitch bracket to 3.07 mm. The lever ball now rises on its bracket until
+//! the linkage works, casing 1 starts clear of the bodies' edges, the horn
+//! ends are round and the rod notch follows the horn as far as the sized
+//! range turns it.
 use modgen::catalog::load_builtin;
 use modgen::checks::{linkage, range_of_motion, walls, CheckOptions, CheckResult};
 use modgen::design::{resolve, DesignInput};
 use modgen::parts::{build_module, JointAxis};
 
-/// Heaviest servo counted as a micro servo, g (the catalog's own class
-/// boundary, `catalog::load` tests).
-const MICRO_SERVO_MAX_G: f64 = 20.0;
-
-/// Micro servos this layout does not yet serve, with the rows they fail
+/// Servos this layout does not yet serve, with the rows they fail
 /// (asserted: when the layout learns them, this list must shrink). The
-/// MG92B's case stands 31.5 mm, so its pitch rod runs steep (transmission
-/// angle 19.2 deg at 45 deg against 20) and its horns turned to the ends of
-/// their travel come within 0.06 mm of the casing; the SCS0009's ±60 deg
-/// travel would swing a yaw horn past the end of its recess (0.15 mm), but
-/// it is a serial servo, outside this test's class.
-const KNOWN_LAYOUT_LIMITS: &[(&str, &[&str])] = &[(
-    "mg92b",
-    &[
-        "linkage_pitch_transmission_angle",
-        "clearance_horn_pitch",
-        "clearance_horn_yaw",
-    ],
-)];
+/// XL-320 and XL330's ±60 deg travel swings the pitch horn, longer for
+/// their raised lever ball, to the end of its recess; the XL430's 46.5 mm
+/// case puts its yaw servo's near end in the yaw rod's path.
+const KNOWN_LAYOUT_LIMITS: &[(&str, &[&str])] = &[
+    ("xl320", &["clearance_horn_pitch"]),
+    ("xl330-m077", &["clearance_horn_pitch"]),
+    ("xl330-m288", &["clearance_horn_pitch"]),
+    ("xl430-w250", &["interference_neutral"]),
+];
 
 /// Fewest servos the test must cover for its verdict to mean anything.
 const MIN_SERVOS: usize = 5;
@@ -92,7 +90,6 @@ fn every_servo_that_fits_passes_range_of_motion_linkage_and_walls() {
     let fitting: Vec<String> = cat
         .servos
         .values()
-        .filter(|s| s.mass_g <= MICRO_SERVO_MAX_G && s.control.as_deref() != Some("serial"))
         .map(|s| &s.name)
         .filter(|s| KNOWN_LAYOUT_LIMITS.iter().all(|(k, _)| k != s))
         .filter(|s| {
@@ -143,21 +140,5 @@ fn the_known_layout_limits_fail_exactly_their_rows() {
             .collect();
         let expected: Vec<String> = rows.iter().map(|r| format!("{servo}: {r}")).collect();
         assert_eq!(failing, expected);
-    }
-}
-
-#[test]
-fn standard_and_serial_servos_build_and_their_checks_say_the_rod_cannot_drive_the_range() {
-    let cat = load_builtin().unwrap();
-    for servo in ["hs311", "xl330-m288"] {
-        let rows = failing_rows(servo);
-        assert!(
-            rows.iter()
-                .any(|r| r.starts_with(&format!("{servo}: linkage_pitch_"))),
-            "{}",
-            rows.join("\n")
-        );
-        let s = &cat.servos[servo];
-        assert!(s.mass_g > MICRO_SERVO_MAX_G || s.control.as_deref() == Some("serial"));
     }
 }

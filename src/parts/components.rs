@@ -45,19 +45,22 @@ fn servo_envelope(s: &ServoPlan) -> Result<Mesh, GeometryError> {
 const HORN_SEAT_GAP_MM: f64 = 0.1;
 
 /// The horn on a servo: a hub over the spline and an arm out to the ball
-/// link, pointing across the body (±y) at neutral.
+/// link, pointing across the body (±y) at neutral, its end rounded about
+/// the ball stud's hole as a horn arm's (or a crank's) is: turned, its
+/// square corners would sweep past the ball the horn recess is sized for.
 fn horn_solid(s: &ServoPlan) -> Result<Mesh, GeometryError> {
     let z0 = s.spline_top + HORN_SEAT_GAP_MM;
     let z1 = z0 + HORN_THICKNESS_MM;
     let hub = cylinder_between(Axis::Z, Point3::from(s.shaft), HUB_RADIUS_MM, z0, z1)?;
-    let tip = s.shaft[1] + s.horn_dir * (s.horn_r + 0.5 * HORN_WIDTH_MM);
-    let (y0, y1) = (s.shaft[1].min(tip), s.shaft[1].max(tip));
     let half = 0.5 * HORN_WIDTH_MM;
+    let ball_y = s.shaft[1] + s.horn_dir * s.horn_r;
+    let (y0, y1) = (s.shaft[1].min(ball_y), s.shaft[1].max(ball_y));
     let arm = cuboid(
         Point3::new(s.shaft[0] - half, y0, z0),
         Point3::new(s.shaft[0] + half, y1, z1),
     )?;
-    union_all(&[hub, arm])
+    let end = cylinder_between(Axis::Z, Point3::new(s.shaft[0], ball_y, z0), half, z0, z1)?;
+    union_all(&[hub, arm, end])
 }
 
 /// The two horns (pitch, yaw).

@@ -65,6 +65,15 @@ const STUD_BLOCK_MM: f64 = 3.0;
 /// Extra angle, degrees, the combined (pitch and yaw together) corners are
 /// cleared for beyond the required range.
 const CORNER_MARGIN_DEG: f64 = 1.5;
+/// Smallest angle, degrees, the layout lets a push-rod meet its lever arm
+/// at over the required range (the linkage check's default limit, 20 deg,
+/// and a degree for the check's own sampling).
+const MIN_TRANSMISSION_ANGLE_DEG: f64 = 21.0;
+/// Least gap between a push-rod's surface and its servo's case or ears at
+/// neutral, mm (a tall servo's steep rod crosses its case's near end).
+const ROD_SERVO_GAP_MM: f64 = 0.5;
+/// Step, mm, by which a tall servo's pitch lever ball rises on its bracket.
+const LEVER_RAISE_STEP_MM: f64 = 0.25;
 /// Gap between a lever ball and the lug or bracket face next to it, mm.
 const LEVER_GAP_MM: f64 = 0.5;
 /// Longest horn arm allowed, mm. A micro servo's own long arm reaches
@@ -92,6 +101,12 @@ impl BoxPlan {
             y: [self.y[0] - d, self.y[1] + d],
             z: [self.z[0] - d, self.z[1] + d],
         }
+    }
+    /// Distance from `q` to the box (0 inside), mm.
+    pub fn distance(&self, q: [f64; 3]) -> f64 {
+        let gap = |r: [f64; 2], v: f64| (r[0] - v).max(v - r[1]).max(0.0);
+        let d = [gap(self.x, q[0]), gap(self.y, q[1]), gap(self.z, q[2])];
+        dot(d, d).sqrt()
     }
     /// Centre point.
     pub fn center(&self) -> [f64; 3] {
@@ -394,12 +409,9 @@ enum Half {
     Two,
 }
 
-/// Largest reach of the corners of `b` (a feature of `half`) towards the
-/// other half's end face, over every pose with one joint turned up to
-/// ±`max_deg` or both up to ±`corner_deg` together: the other half's body
-/// must start beyond it. With the cross held still, casing 1 turns by θ
-/// about y and casing 2 by ψ about z.
-fn combined_reach(b: &BoxPlan, half: Half, max_deg: f64, corner_deg: f64) -> f64 {
+/// The (pitch, yaw) poses, radians, the halves are cleared for: one joint
+/// turned up to ±`max_deg`, or both up to ±`corner_deg` together.
+fn poses(max_deg: f64, corner_deg: f64) -> Vec<(f64, f64)> {
     let n = 24;
     let span = |m: f64| -> Vec<f64> {
         (-n..=n)
@@ -407,11 +419,89 @@ fn combined_reach(b: &BoxPlan, half: Half, max_deg: f64, corner_deg: f64) -> f64
             .collect()
     };
     let (single, both) = (span(max_deg), span(corner_deg));
-    let poses: Vec<(f64, f64)> = single
+    single
         .iter()
         .flat_map(|&a| [(a, 0.0), (0.0, a)])
         .chain(both.iter().flat_map(|&a| both.iter().map(move |&b| (a, b))))
-        .collect();
+        .collect()
+}
+
+/// The two casing bodies' end faces: their height range, half width and
+/// the radius their vertical edges are rounded to, mm.
+struct BodyEnds {
+    z: [f64; 2],
+    half_width: f64,
+    corner_r: f64,
+}
+
+impl BodyEnds {
+    /// Points along an end face's top and bottom edges, rounded corners
+    /// included, as (distance behind the face along x, y, z), mm.
+    fn edge_points(&self) -> Vec<[f64; 3]> {
+        let r = self.corner_r;
+        let mut pts = Vec::new();
+        for &z in &self.z {
+            for i in 0..=8 {
+                let f = (90.0 * i as f64 / 8.0f64).to_radians();
+                for side in [-1.0, 1.0] {
+                    pts.push([
+                        r - r * f.cos(),
+                        side * (self.half_width - r + r * f.sin()),
+                        z,
+                    ]);
+                }
+            }
+        }
+        pts
+    }
+
+    /// Whether, with the end faces at `d1` (casing 1) and `d2` (casing 2)
+    /// from the joint centre, no edge point of either face comes within
+    /// `gap` of the other body over the `poses` (pitch θ turning casing 1
+    /// about y, yaw ψ casing 2 about z, as in [`combined_reach`]).
+    fn clear(&self, d1: f64, d2: f64, gap: f64, poses: &[(f64, f64)]) -> bool {
+        let hw = self.half_width + gap;
+        let inside = |x_beyond: f64, y: f64, z: f64| {
+            x_beyond > -gap && y.abs() < hw && z > self.z[0] - gap && z < self.z[1] + gap
+        };
+        let pts = self.edge_points();
+        poses.iter().all(|&(th, ps)| {
+            let (st, ct) = th.sin_cos();
+            let (sp, cp) = ps.sin_cos();
+            pts.iter().all(|&[behind, y, z]| {
+                // Casing 1's edge point in casing 2's frame.
+                let x1 = -d1 - behind;
+                let (x, zw) = (x1 * ct + z * st, -x1 * st + z * ct);
+                let (x2, y2) = (x * cp + y * sp, -x * sp + y * cp);
+                // Casing 2's edge point in casing 1's frame.
+                let x2b = d2 + behind;
+                let (xw, yw) = (x2b * cp - y * sp, x2b * sp + y * cp);
+                let (x1b, z1b) = (xw * ct - z * st, xw * st + z * ct);
+                !inside(x2 - d2, y2, zw) && !inside(-d1 - x1b, yw, z1b)
+            })
+        })
+    }
+
+    /// Smallest distance from the joint centre to casing 1's end face, mm,
+    /// from `from` up in 0.1 mm steps, with casing 2's at `d2`, that keeps
+    /// the bodies [`BodyEnds::clear`] over the corner poses; `from` when it
+    /// already does.
+    fn casing_1_clear(&self, from: f64, d2: f64, gap: f64, max_deg: f64, corner_deg: f64) -> f64 {
+        let poses = poses(max_deg, corner_deg);
+        (0..400)
+            .map(|k| from + 0.1 * k as f64)
+            .find(|&d1| self.clear(d1, d2, gap, &poses))
+            .unwrap_or(from + 40.0)
+    }
+}
+
+/// Largest reach of the corners of `b` (a feature of `half`) towards the
+/// other half's end face, over every pose with one joint turned up to
+/// ±`max_deg` or both up to ±`corner_deg` together: the other half's body
+/// must start beyond it. With the cross held still, casing 1 turns by θ
+/// about y and casing 2 by ψ about z.
+fn combined_reach(b: &BoxPlan, half: Half, max_deg: f64, corner_deg: f64) -> f64 {
+    let poses = poses(max_deg, corner_deg);
     let mut reach = f64::MIN;
     for &x in &b.x {
         for &y in &b.y {
@@ -523,6 +613,7 @@ fn servo_plan(
     width_in: f64,
     width: f64,
     horn_r: f64,
+    sized_deg: f64,
 ) -> ServoPlan {
     let s = &d.servo;
     let c = d.component_clearance_mm;
@@ -583,8 +674,13 @@ fn servo_plan(
     let spline_top = site.seat + s.shaft_top_z_mm;
     let shaft = [xs, y_off, spline_top - BALL_OFFSET_MM];
     let travel = s.travel_deg.to_radians();
+    // The rod follows the horn as far as the sized joint range turns it (a
+    // servo with more travel than that, its horn arm no longer than the
+    // lever arm, turns about as far as the joint, plus the range margin
+    // for the linkage's nonlinearity), at most over the servo's travel.
+    let turned = travel.min((sized_deg + RANGE_MARGIN_DEG).to_radians());
     let horn: Vec<[f64; 3]> = (-20..=20)
-        .map(|i| travel * i as f64 / 20.0)
+        .map(|i| turned * i as f64 / 20.0)
         .map(|a| {
             [
                 xs - site.horn_dir * horn_r * a.sin(),
@@ -735,41 +831,18 @@ fn pitch_rod_lug_distance(
     lug: &LugDisc,
     max_deg: f64,
 ) -> f64 {
-    let (c, r, hd) = (s.shaft, s.horn_r, s.horn_dir);
-    let horn_ball = |a: f64| [c[0] - hd * r * a.sin(), c[1] + hd * r * a.cos(), c[2]];
-    let length = dist(horn_ball(0.0), lever);
+    let length = dist(horn_ball(s, 0.0), lever);
     let mut nearest = f64::INFINITY;
     for sign in [-1.0, 1.0] {
         for i in 0..=(2.0 * max_deg).ceil() as usize {
             let th = sign * (0.5 * i as f64).min(max_deg).to_radians();
-            // The lever ball in casing 1's frame, and the horn angle a with
-            // |horn_ball(a) - p| = length: with e = c - p,
-            // hd (e_y cos a - e_x sin a) = (length² - |e|² - r²) / 2r.
-            let p = turned_about_y(lever, -th);
-            let e = [c[0] - p[0], c[1] - p[1], c[2] - p[2]];
-            let k = (length * length - dot(e, e) - r * r) / (2.0 * r * hd);
-            let m = e[0].hypot(e[1]);
-            if k.abs() > m {
+            let Some(a) = pitch_horn_angle(s, lever, length, th) else {
                 break; // past a toggle: the linkage stops the joint first
-            }
-            let psi = (-e[0]).atan2(e[1]);
-            let a = [psi + (k / m).acos(), psi - (k / m).acos()]
-                .map(|a| {
-                    (a + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU)
-                        - std::f64::consts::PI
-                })
-                .into_iter()
-                .fold(f64::NAN, |b, a| {
-                    if b.is_nan() || a.abs() < b.abs() {
-                        a
-                    } else {
-                        b
-                    }
-                });
+            };
             if a.abs() > travel_deg.to_radians() {
                 break; // the servo's travel stops the joint first
             }
-            let h = turned_about_y(horn_ball(a), th);
+            let h = turned_about_y(horn_ball(s, a), th);
             let u = [0, 1, 2].map(|j| (h[j] - lever[j]) / length);
             let span = length - 2.0 * BALL_RADIUS_MM;
             for k in 0..=64 {
@@ -779,6 +852,89 @@ fn pitch_rod_lug_distance(
         }
     }
     nearest - 0.5 * ROD_DIAMETER_MM
+}
+
+/// The horn ball-link centre of `s` turned by `a` radians, in its casing's
+/// frame.
+fn horn_ball(s: &ServoPlan, a: f64) -> [f64; 3] {
+    let (c, r, hd) = (s.shaft, s.horn_r, s.horn_dir);
+    [c[0] - hd * r * a.sin(), c[1] + hd * r * a.cos(), c[2]]
+}
+
+/// The pitch horn angle, radians, that keeps the rod at `length` from the
+/// lever ball `lever` (on casing 2) with the joint pitched by `th` radians:
+/// the circle-sphere intersection nearest neutral, or `None` past a toggle.
+fn pitch_horn_angle(s: &ServoPlan, lever: [f64; 3], length: f64, th: f64) -> Option<f64> {
+    let (c, r, hd) = (s.shaft, s.horn_r, s.horn_dir);
+    // The lever ball in casing 1's frame, and the horn angle a with
+    // |horn_ball(a) - p| = length: with e = c - p,
+    // hd (e_y cos a - e_x sin a) = (length² - |e|² - r²) / 2r.
+    let p = turned_about_y(lever, -th);
+    let e = [c[0] - p[0], c[1] - p[1], c[2] - p[2]];
+    let k = (length * length - dot(e, e) - r * r) / (2.0 * r * hd);
+    let m = e[0].hypot(e[1]);
+    if k.abs() > m {
+        return None;
+    }
+    let psi = (-e[0]).atan2(e[1]);
+    Some(
+        [psi + (k / m).acos(), psi - (k / m).acos()]
+            .map(|a| {
+                (a + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU) - std::f64::consts::PI
+            })
+            .into_iter()
+            .fold(f64::NAN, |b, a| {
+                if b.is_nan() || a.abs() < b.abs() {
+                    a
+                } else {
+                    b
+                }
+            }),
+    )
+}
+
+/// Whether the pitch linkage of `s` (servo on casing 1, lever ball on
+/// casing 2 at `lever`) drives the joint over ±`max_deg` (0.5 deg steps):
+/// the rod reaches, the servo stays within its travel, and the rod meets
+/// the lever arm at no less than [`MIN_TRANSMISSION_ANGLE_DEG`]; at neutral
+/// the rod (between its ball links) also passes `clear` off every box of
+/// `servo` (the case and its ears) beyond its own radius. (Turned, the rod
+/// swings over the ears with the horn; the range-of-motion check sweeps it.)
+/// All in casing 1's frame.
+fn pitch_linkage_works(
+    s: &ServoPlan,
+    travel_deg: f64,
+    lever: [f64; 3],
+    max_deg: f64,
+    clear: f64,
+) -> bool {
+    let length = dist(horn_ball(s, 0.0), lever);
+    let min_cos = MIN_TRANSMISSION_ANGLE_DEG.to_radians().cos();
+    let boxes: Vec<&BoxPlan> = std::iter::once(&s.body).chain(&s.ears).collect();
+    let steps = (2.0 * max_deg).ceil() as i64;
+    (-steps..=steps).all(|i| {
+        let th = (0.5 * i as f64).clamp(-max_deg, max_deg).to_radians();
+        let Some(a) = pitch_horn_angle(s, lever, length, th) else {
+            return false;
+        };
+        if a.abs() > travel_deg.to_radians() {
+            return false;
+        }
+        let (p, h) = (turned_about_y(lever, -th), horn_ball(s, a));
+        let rod = [h[0] - p[0], h[1] - p[1], h[2] - p[2]];
+        // The lever arm is p itself (the lever ball on the yaw axis, y = 0).
+        let cos = dot(rod, p).abs() / (length * dot(p, p).sqrt());
+        let span = length - 2.0 * BALL_RADIUS_MM;
+        cos <= min_cos
+            && (i != 0
+                || (0..=64).all(|k| {
+                    let t = BALL_RADIUS_MM + span * k as f64 / 64.0;
+                    let q = [0, 1, 2].map(|j| p[j] + t * rod[j] / length);
+                    boxes
+                        .iter()
+                        .all(|b| b.distance(q) >= 0.5 * ROD_DIAMETER_MM + clear)
+                }))
+    })
 }
 
 /// How far above the floor the pitch servo must hang for its rod to clear
@@ -838,11 +994,12 @@ pub fn layout(d: &ResolvedDesign) -> Layout {
     // a gap beyond its face). Horn arm = lever arm / drive ratio (servo
     // travel over the sized range, at most 1).
     let gap = d.joint_gap_mm;
-    let lever_arm_pitch = lug_top + LEVER_GAP_MM + BALL_RADIUS_MM;
+    // The pitch lever ball sits as low as the lug allows; a taller servo
+    // raises it (below).
+    let lowest_arm_pitch = lug_top + LEVER_GAP_MM + BALL_RADIUS_MM;
     let lever_arm_yaw = lug_top + lug_r + gap;
     let ratio = (s.travel_deg / max_deg).min(1.0);
     let horn = |arm: f64| (arm / ratio).max(s.horn_radius_mm);
-    let lever_pitch = [0.0, 0.0, lever_arm_pitch];
     let lever_yaw = [0.0, lever_arm_yaw, 0.0];
     // Stud bosses: 3 mm of material for the 0-80 stud, 2 mm either side of
     // its axis.
@@ -860,17 +1017,16 @@ pub fn layout(d: &ResolvedDesign) -> Layout {
     // --- Clearances from the joint: the other half's lugs, and the lever
     // bosses turning with the other half.
     let lugs = clear_distance(lug_top, lug_r, gap, max_deg);
-    let pitch_bracket_near = BoxPlan {
+    let pitch_bracket_near = |arm: f64| BoxPlan {
         x: [-r_b, 0.0],
         y: pitch_boss_y,
-        z: [lug_top - 0.3, lever_arm_pitch + r_b],
+        z: [lug_top - 0.3, arm + r_b],
     };
     let yaw_post_box = BoxPlan {
         x: [-r_b, r_b],
         y: [lever_arm_yaw - r_b, lever_arm_yaw + r_b],
         z: yaw_post_z,
     };
-    let d1 = lugs.max(combined_reach(&pitch_bracket_near, Half::Two, max_deg, corner_deg) + gap);
     let d2 = lugs.max(combined_reach(&yaw_post_box, Half::One, max_deg, corner_deg) + gap);
     // --- Cross-section: pockets as wide as the widest component on its side.
     let width_in = [
@@ -897,6 +1053,103 @@ pub fn layout(d: &ResolvedDesign) -> Layout {
     .into_iter()
     .fold(f64::MIN, f64::max)
         + c;
+    // A tall body's top edges swing into the other half when the joint
+    // pitches: casing 1 starts far enough from the joint that neither
+    // half's end face edge (its rounded vertical corners included) reaches
+    // the other's face.
+    let bodies = BodyEnds {
+        z: [z_bot, z_top],
+        half_width: 0.5 * width,
+        corner_r: 0.5 * d.cutter_diameter_mm + 0.05,
+    };
+    let body_d1 = bodies.casing_1_clear(lugs, d2, gap, max_deg, corner_deg);
+    // The pitch side for a lever arm: casing 1's end face beyond the lever
+    // bracket turning with casing 2 (and the bodies' edges), the servo
+    // next to it hung as high as its rod needs. The pitch servo hangs on
+    // its ears as high as its rod needs. Pitching down drops the horn ball
+    // while the lever ball stays just above casing 2's upper lug: the rod
+    // clears that lug only while it climbs steeply enough from the lever
+    // ball to the horn, so a short servo on the floor lets its rod meet
+    // the lug early (hs40 at 27 deg). Too high a horn steepens the rod at
+    // positive pitch instead (the transmission angle falls), so the servo
+    // rises only as far as the lug needs, at most until its horn is just
+    // under the casing top. The yaw rod meets no such obstacle, so the yaw
+    // servo stays on the floor.
+    let lug = LugDisc {
+        r: lug_r,
+        z: [lug_inner, lug_top],
+    };
+    let pitch_side = |arm: f64| {
+        let lever_pitch = [0.0, 0.0, arm];
+        let d1 = lugs
+            .max(combined_reach(&pitch_bracket_near(arm), Half::Two, max_deg, corner_deg) + gap)
+            .max(body_d1);
+        let mut row1 = Row {
+            x: -d1,
+            step: -1.0,
+            wall: t,
+        };
+        let pitch_x = row1.pocket(s.ear_span_mm + 2.0 * c);
+        let pitch_site = |seat: f64| ServoSite {
+            pocket_x: pitch_x,
+            toward_joint: 1.0,
+            horn_dir: -1.0,
+            seat,
+            floor: floor_top,
+            lever_path: lever_path(lever_pitch, 1, max_deg),
+            face: d1,
+            top: z_top,
+        };
+        let on_floor = servo_plan(d, pitch_site(bottom), width_in, width, horn(arm), max_deg);
+        let highest = z_top - c - HORN_THICKNESS_MM - s.shaft_top_z_mm;
+        let rise = pitch_servo_rise(
+            &on_floor,
+            s.travel_deg,
+            lever_pitch,
+            &lug,
+            corner_deg,
+            highest - bottom,
+        );
+        let servo = servo_plan(
+            d,
+            pitch_site(bottom + rise),
+            width_in,
+            width,
+            horn(arm),
+            max_deg,
+        );
+        (d1, servo)
+    };
+    // A tall servo's horn stands high above the lever ball: its rod runs
+    // steeply down to the lever, meets the lever arm at a small angle when
+    // the joint pitches up (the servo loses leverage), needs more servo
+    // travel at the other end and passes the case's near end. The lever
+    // ball then rises on its bracket, in steps, until the linkage drives
+    // the required range (the rod flatter, the horn longer by the drive
+    // ratio, casing 1 further from the joint for the taller bracket), as
+    // long as the horn stays a crank the servo can carry; a linkage that
+    // never works keeps the lowest lever (and the checks say why).
+    let works = |arm: f64, servo: &ServoPlan| {
+        pitch_linkage_works(
+            servo,
+            s.travel_deg,
+            [0.0, 0.0, arm],
+            d.joint_range_deg,
+            ROD_SERVO_GAP_MM,
+        )
+    };
+    let lowest = pitch_side(lowest_arm_pitch);
+    let (lever_arm_pitch, (d1, servo_pitch)) = if works(lowest_arm_pitch, &lowest.1) {
+        (lowest_arm_pitch, lowest)
+    } else {
+        (1..)
+            .map(|k| lowest_arm_pitch + LEVER_RAISE_STEP_MM * k as f64)
+            .take_while(|&arm| horn(arm) <= MAX_HORN_RADIUS_MM)
+            .map(|arm| (arm, pitch_side(arm)))
+            .find(|(arm, side)| works(*arm, &side.1))
+            .unwrap_or((lowest_arm_pitch, lowest))
+    };
+    let lever_pitch = [0.0, 0.0, lever_arm_pitch];
     // --- Rows of pockets along x, from the joint outwards.
     let mut row1 = Row {
         x: -d1,
@@ -918,52 +1171,6 @@ pub fn layout(d: &ResolvedDesign) -> Layout {
         BOSS_LENGTH_MM + SOCKET_CLEARANCE_MM,
     );
     let head_x = row2.x + t + socket.1;
-    // The pitch servo hangs on its ears as high as its rod needs. Pitching
-    // down drops the horn ball while the lever ball stays just above casing
-    // 2's upper lug: the rod clears that lug only while it climbs steeply
-    // enough from the lever ball to the horn, so a short servo on the floor
-    // lets its rod meet the lug early (hs40 at 27 deg). Too high a horn
-    // steepens the rod at positive pitch instead (the transmission angle
-    // falls), so the servo rises only as far as the lug needs, at most until
-    // its horn is just under the casing top. The yaw rod meets no such
-    // obstacle, so the yaw servo stays on the floor.
-    let pitch_site = |seat: f64| ServoSite {
-        pocket_x: pitch_x,
-        toward_joint: 1.0,
-        horn_dir: -1.0,
-        seat,
-        floor: floor_top,
-        lever_path: lever_path(lever_pitch, 1, max_deg),
-        face: d1,
-        top: z_top,
-    };
-    let on_floor = servo_plan(
-        d,
-        pitch_site(bottom),
-        width_in,
-        width,
-        horn(lever_arm_pitch),
-    );
-    let lug = LugDisc {
-        r: lug_r,
-        z: [lug_inner, lug_top],
-    };
-    let highest = z_top - c - HORN_THICKNESS_MM - s.shaft_top_z_mm;
-    let rise = pitch_servo_rise(
-        &on_floor,
-        s.travel_deg,
-        lever_pitch,
-        &lug,
-        corner_deg,
-        highest - bottom,
-    );
-    let servo_pitch = servo_plan(
-        d,
-        pitch_site(bottom + rise),
-        width_in,
-        width,
-        horn(lever_arm_pitch),
-    );
     let servo_yaw = servo_plan(
         d,
         ServoSite {
@@ -979,6 +1186,7 @@ pub fn layout(d: &ResolvedDesign) -> Layout {
         width_in,
         width,
         horn(lever_arm_yaw),
+        max_deg,
     );
     let inset = |r: [f64; 2]| [r[0] + c, r[1] - c];
     let centered = |w: f64| [-0.5 * w, 0.5 * w];
