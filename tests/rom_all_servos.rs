@@ -20,8 +20,9 @@
 //! recesses, and a serial servo's ±60 deg horn sweep notched casing 2's
 //! pitch bracket to 3.07 mm. The lever ball now rises on its bracket until
 //! the linkage works, casing 1 starts clear of the bodies' edges, the horn
-//! ends are round and the rod notch follows the horn as far as the sized
-//! range turns it.
+//! ends are round, the rod notch follows the horn as far as the sized
+//! range turns it, and a horn recess that would end inside the wall to the
+//! next pocket runs through it.
 use modgen::catalog::load_builtin;
 use modgen::checks::{linkage, range_of_motion, walls, CheckOptions, CheckResult};
 use modgen::design::{resolve, DesignInput};
@@ -29,15 +30,10 @@ use modgen::parts::{build_module, JointAxis};
 
 /// Servos this layout does not yet serve, with the rows they fail
 /// (asserted: when the layout learns them, this list must shrink). The
-/// XL-320 and XL330's ±60 deg travel swings the pitch horn, longer for
-/// their raised lever ball, to the end of its recess; the XL430's 46.5 mm
-/// case puts its yaw servo's near end in the yaw rod's path.
-const KNOWN_LAYOUT_LIMITS: &[(&str, &[&str])] = &[
-    ("xl320", &["clearance_horn_pitch"]),
-    ("xl330-m077", &["clearance_horn_pitch"]),
-    ("xl330-m288", &["clearance_horn_pitch"]),
-    ("xl430-w250", &["interference_neutral"]),
-];
+/// XL430's 46.5 mm case puts its yaw servo's near end in the yaw rod's
+/// path at neutral (the yaw lever stays on the pitch axis, low, while the
+/// horn stands high).
+const KNOWN_LAYOUT_LIMITS: &[(&str, &[&str])] = &[("xl430-w250", &["interference_neutral"])];
 
 /// Fewest servos the test must cover for its verdict to mean anything.
 const MIN_SERVOS: usize = 5;

@@ -22,6 +22,12 @@
 //!   A servo without ears (a smart serial servo, whose ear span is its case)
 //!   stands on the bottom of its pocket instead, raised on the floor where
 //!   its rod needs, screwed from below through the floor into its case.
+//! - A tall servo's pitch lever ball rises on its bracket until its rod,
+//!   steep from the high horn, meets the lever arm at a working angle over
+//!   the range, the servo within its travel and the rod clear of the case
+//!   (the horn longer by the drive ratio, casing 1 further from the joint);
+//!   casing 1 also starts far enough out that the bodies' tall end faces
+//!   pass each other at the corners.
 //! - The lever arm is as short as the lugs allow (lug face, a gap, the ball);
 //!   the horn arm is that over the drive ratio travel / (range + margin), so
 //!   the servo's travel covers the sized range.
@@ -704,6 +710,15 @@ fn servo_plan(
     if site.toward_joint > 0.0 && xs + reach > pocket[1] {
         x_hi = -site.face + 1.0;
     }
+    // Away from the joint a long horn on a servo with a wide travel may
+    // swing past the pocket too: the recess then runs through the wall
+    // into the next pocket, 1 mm on (again no sliver of the wall is left).
+    if site.toward_joint > 0.0 && xs - reach < pocket[0] {
+        x_lo = site.pocket_x[0] - d.wall_mm - 1.0;
+    }
+    if site.toward_joint < 0.0 && xs + reach > pocket[1] {
+        x_hi = site.pocket_x[1] + d.wall_mm + 1.0;
+    }
     let horn_recess = BoxPlan {
         x: [x_lo, x_hi],
         y: sorted(near, site.horn_dir * outside),
@@ -1065,8 +1080,8 @@ pub fn layout(d: &ResolvedDesign) -> Layout {
     let body_d1 = bodies.casing_1_clear(lugs, d2, gap, max_deg, corner_deg);
     // The pitch side for a lever arm: casing 1's end face beyond the lever
     // bracket turning with casing 2 (and the bodies' edges), the servo
-    // next to it hung as high as its rod needs. The pitch servo hangs on
-    // its ears as high as its rod needs. Pitching down drops the horn ball
+    // next to it hung on its ears as high as its rod needs. Pitching down
+    // drops the horn ball
     // while the lever ball stays just above casing 2's upper lug: the rod
     // clears that lug only while it climbs steeply enough from the lever
     // ball to the horn, so a short servo on the floor lets its rod meet
