@@ -6,7 +6,7 @@
 
 use modgen::catalog::load_builtin;
 use modgen::geometry::{cuboid, difference, Aabb, Mesh};
-use modgen::molds::solids::drilled_opening;
+use modgen::molds::solids::opening;
 use modgen::toolpath::drilling::{DrillHole, PECK_DIAMETERS, POINT_LENGTH_PER_DIAMETER};
 use modgen::toolpath::path::OperationKind;
 use modgen::toolpath::{numbered_cutters, plan_piece, PieceToMachine, PieceToolpaths};
@@ -30,12 +30,14 @@ fn block_with_bore() -> Mesh {
         Point3::new(16.0, 16.0, CEILING_Z),
     )
     .unwrap();
-    let bore = drilled_opening(
+    let drilled = true;
+    let bore = opening(
         10.0,
         10.0,
         CEILING_Z - SINK_MM,
         1.0,
         &Aabb { min: lo, max: hi },
+        drilled,
     )
     .unwrap();
     difference(&difference(&block, &pocket).unwrap(), &bore).unwrap()

@@ -319,17 +319,22 @@ impl<'a> ModuleScene<'a> {
         })
     }
 
-    /// The bodies at a pose, or the rod that cannot be placed.
-    fn bodies(&self, pitch_deg: f64, yaw_deg: f64) -> Result<Vec<Body>, Contact> {
-        let mut out: Vec<Body> = self
-            .shapes
+    /// The parts' bodies (casings, cross, servos, ...) at a pose, without
+    /// the rods and horns.
+    fn carried_bodies(&self, pitch_deg: f64, yaw_deg: f64) -> Vec<Body> {
+        self.shapes
             .iter()
             .map(|(n, s, c)| Body {
                 name: n.clone(),
                 shape: s.clone(),
                 iso: carrier_iso(*c, pitch_deg, yaw_deg),
             })
-            .collect();
+            .collect()
+    }
+
+    /// The bodies at a pose, or the rod that cannot be placed.
+    fn bodies(&self, pitch_deg: f64, yaw_deg: f64) -> Result<Vec<Body>, Contact> {
+        let mut out = self.carried_bodies(pitch_deg, yaw_deg);
         let mut horn_bodies = Vec::new();
         for ((rod, map, name), horn_shape) in self.rods.iter().zip(&self.horns) {
             let servo = carrier_iso(Some(rod.servo_carrier), pitch_deg, yaw_deg);
@@ -636,15 +641,7 @@ mod tests {
         pitch: f64,
         yaw: f64,
     ) -> (bool, bool) {
-        let b: Vec<Body> = scene
-            .shapes
-            .iter()
-            .map(|(n, s, c)| Body {
-                name: n.clone(),
-                shape: s.clone(),
-                iso: carrier_iso(*c, pitch, yaw),
-            })
-            .collect();
+        let b = scene.carried_bodies(pitch, yaw);
         let mut q = QueryCount::default();
         let whole = q.intersects(&b[i], &b[j]).unwrap();
         let parts = match scene.parts.iter().find(|(p, _)| *p == (i, j)) {

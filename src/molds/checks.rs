@@ -6,6 +6,7 @@
 //! overlap, and every declared core is formed by a piece and no piece forms
 //! an undercut the moldability check did not declare.
 
+use super::sides::machining_rotation;
 use super::{Mold, MoldOptions, MoldPiece, PieceKind};
 use crate::checks::machinability::{
     cut_field, mold_height_field, CutField, HeightField, MoldHalf, LEFT_TOLERANCE_MM,
@@ -279,12 +280,6 @@ fn swept_contact(
     (area, worst.map(|(_, c)| c))
 }
 
-/// The rotation that turns `up` to +z (the machining frame of a setup).
-fn machining_rotation(up: &Vector3<f64>) -> Rotation3<f64> {
-    Rotation3::rotation_between(up, &Vector3::z())
-        .unwrap_or_else(|| Rotation3::from_axis_angle(&Vector3::x_axis(), std::f64::consts::PI))
-}
-
 /// One setup of a piece: its machining frame, the piece's upper surface
 /// seen from the spindle and what the mold cutter cuts of it.
 struct SetupView {
@@ -411,23 +406,11 @@ impl DrilledOpening {
     }
 }
 
-/// The openings of `mold` that `piece` has drilled: those with a catalog
-/// drill long enough for them, in a top half with a +z setup (where the
-/// toolpaths drill them).
+/// The openings `piece` drills ([`Mold::drilled_openings`]) whose catalog
+/// drill is long enough for them.
 fn drilled_openings(mold: &Mold, piece: &MoldPiece, opts: &MoldOptions) -> Vec<DrilledOpening> {
-    let up_z = |s: &super::MachiningSide| s.up == [0.0, 0.0, 1.0];
-    let drills_from_top = piece.kind == PieceKind::Half
-        && piece.pull_direction == [0.0, 0.0, 1.0]
-        && piece
-            .machining_side
-            .iter()
-            .chain(&piece.further_setups)
-            .any(up_z);
-    if !drills_from_top {
-        return Vec::new();
-    }
-    std::iter::once(&mold.sprue)
-        .chain(&mold.vents)
+    mold.drilled_openings(piece)
+        .into_iter()
         .filter_map(|o| {
             let name = o.drill.as_ref()?;
             let d = opts.drills.iter().find(|d| &d.name == name)?;

@@ -23,7 +23,7 @@ pub mod manifest;
 pub mod openings;
 mod parting;
 mod sides;
-pub use sides::faces_cut_from;
+pub use sides::{faces_cut_from, machining_rotation};
 pub mod solids;
 mod stage1;
 mod stage2;

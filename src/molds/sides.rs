@@ -14,7 +14,7 @@
 use super::{MachiningSide, MoldPiece, PieceKind};
 use crate::checks::raycast::TriangleSoup;
 use crate::geometry::Mesh;
-use nalgebra::Vector3;
+use nalgebra::{Rotation3, Vector3};
 
 /// Tolerance for a face lying on one of the stock's faces, mm.
 const ON_STOCK_MM: f64 = 1e-6;
@@ -33,6 +33,14 @@ const FACES: [(&str, [f64; 3]); 6] = [
     ("+y", [0.0, 1.0, 0.0]),
     ("-y", [0.0, -1.0, 0.0]),
 ];
+
+/// The rotation that turns `up` to +z: a setup's machining frame (the
+/// mold checks and the toolpaths both turn a piece by it; `up` = −z, where
+/// the shortest arc is undefined, turns half a turn about x).
+pub fn machining_rotation(up: &Vector3<f64>) -> Rotation3<f64> {
+    Rotation3::rotation_between(up, &Vector3::z())
+        .unwrap_or_else(|| Rotation3::from_axis_angle(&Vector3::x_axis(), std::f64::consts::PI))
+}
 
 /// Per triangle of `mesh`: whether it lies on a face of the piece's
 /// bounding box, turned outwards (the board's own face: not cut).

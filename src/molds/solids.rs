@@ -176,41 +176,29 @@ pub fn keys(
     Ok(out)
 }
 
+/// Largest sliver a drilled opening's facets leave beyond the drill's
+/// circle, mm: the mill's 0.005 mm repeatability, so the drilled hole
+/// matches the faceted opening within what the toolpaths may leave.
+pub const DRILLED_FACET_MM: f64 = 0.005;
+
 /// A vertical opening (sprue or vent) of `radius` at `(x, y)` from
-/// `start_z` to [`OVERSHOOT_MM`] above the block top.
+/// `start_z` to [`OVERSHOOT_MM`] above the block top. A milled one is the
+/// usual faceted cylinder (a polygon inside the circle); a `drilled` one is
+/// a polygon circumscribed about the drill's circle (every facet touches
+/// it, so the drill never cuts past one), fine enough that its corners
+/// stand at most [`DRILLED_FACET_MM`] beyond the circle.
 pub fn opening(
     x: f64,
     y: f64,
     start_z: f64,
     radius: f64,
     block_box: &Aabb,
+    drilled: bool,
 ) -> Result<Mesh, GeometryError> {
-    cylinder_between(
-        Axis::Z,
-        Point3::new(x, y, 0.0),
-        radius,
-        start_z,
-        block_box.max.z + OVERSHOOT_MM,
-    )
-}
-
-/// Largest sliver a drilled opening's facets leave beyond the drill's
-/// circle, mm: the mill's 0.005 mm repeatability, so the drilled hole
-/// matches the faceted opening within what the toolpaths may leave.
-pub const DRILLED_FACET_MM: f64 = 0.005;
-
-/// A vertical opening bored by a drill of `radius` at `(x, y)` from
-/// `start_z` to [`OVERSHOOT_MM`] above the block top: a polygon
-/// circumscribed about the drill's circle (every facet touches it, so the
-/// drill never cuts past one), fine enough that its corners stand at most
-/// [`DRILLED_FACET_MM`] beyond the circle.
-pub fn drilled_opening(
-    x: f64,
-    y: f64,
-    start_z: f64,
-    radius: f64,
-    block_box: &Aabb,
-) -> Result<Mesh, GeometryError> {
+    let top = block_box.max.z + OVERSHOOT_MM;
+    if !drilled {
+        return cylinder_between(Axis::Z, Point3::new(x, y, 0.0), radius, start_z, top);
+    }
     // Corner excess r (sec(π/n) − 1) <= tol: n >= π / acos(r / (r + tol)).
     let n = (std::f64::consts::PI / (radius / (radius + DRILLED_FACET_MM)).acos()).ceil() as usize;
     let n = n.div_ceil(4).max(4) * 4;
@@ -221,7 +209,7 @@ pub fn drilled_opening(
             (x + corner * a.cos(), y + corner * a.sin())
         })
         .collect();
-    crate::geometry::extrude_convex(Axis::Z, &profile, start_z, block_box.max.z + OVERSHOOT_MM)
+    crate::geometry::extrude_convex(Axis::Z, &profile, start_z, top)
 }
 
 /// `mesh` scaled by `k` about the origin (the U-joint centre).

@@ -15,7 +15,7 @@
 
 use super::openings::high_points;
 use super::parting::{halves, PartingRegions};
-use super::solids::{block, core_pull, core_solid, drilled_opening, grown, opening, scaled};
+use super::solids::{block, core_pull, core_solid, grown, opening, scaled};
 use super::Mold;
 use super::{MoldError, MoldPiece, MoldStage, Opening, PieceKind, PostOperation};
 use crate::geometry::{difference, difference_all, intersection, union_all, Aabb, Mesh};
@@ -224,10 +224,7 @@ pub(super) fn openings(
             .iter()
             .find(|d| narrowed && 0.5 * d.diameter_mm <= p.radius + 1e-9);
         let r = drill.map_or(p.radius, |d| 0.5 * d.diameter_mm);
-        solids.push(match drill {
-            Some(_) => drilled_opening(p.at.x, p.at.y, p.start_z, r, bb)?,
-            None => opening(p.at.x, p.at.y, p.start_z, r, bb)?,
-        });
+        solids.push(opening(p.at.x, p.at.y, p.start_z, r, bb, drill.is_some())?);
         described.push(Opening {
             name: if n == 0 {
                 "sprue".into()

@@ -191,6 +191,28 @@ pub struct MoldSet {
     pub checks: Vec<CheckResult>,
 }
 
+impl Mold {
+    /// The openings `piece` drills: those sized to a drill, in the top half
+    /// (the openings run up +z from the cavity through it), from its +z
+    /// setup; none for any other piece or a top half without that setup.
+    pub fn drilled_openings(&self, piece: &MoldPiece) -> Vec<&Opening> {
+        let from_top = piece.kind == PieceKind::Half
+            && piece.pull_direction == [0.0, 0.0, 1.0]
+            && piece
+                .machining_side
+                .iter()
+                .chain(&piece.further_setups)
+                .any(|s| s.up == [0.0, 0.0, 1.0]);
+        if !from_top {
+            return Vec::new();
+        }
+        std::iter::once(&self.sprue)
+            .chain(&self.vents)
+            .filter(|o| o.drill.is_some())
+            .collect()
+    }
+}
+
 impl MoldSet {
     /// Every piece of every mold with its mold, in file order.
     pub fn pieces(&self) -> impl Iterator<Item = (&Mold, &MoldPiece)> + '_ {

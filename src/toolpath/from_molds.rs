@@ -9,8 +9,8 @@
 use super::drilling::DrillHole;
 use super::PieceToMachine;
 use crate::geometry::Mesh;
-use crate::molds::{MachiningSide, Mold, MoldPiece, MoldSet, PieceKind};
-use nalgebra::{Point3, Rotation3, Vector3};
+use crate::molds::{machining_rotation, MachiningSide, Mold, MoldPiece, MoldSet};
+use nalgebra::{Point3, Vector3};
 
 /// Every setup of every milled piece of `set`, in file order, cut from
 /// `material` (a catalog tooling material).
@@ -20,16 +20,14 @@ pub fn pieces_from_molds(set: &MoldSet, material: &str) -> Vec<PieceToMachine> {
         .collect()
 }
 
-/// The drilled openings of `mold` that `p` holds, as holes for a setup
-/// with `up` towards the spindle: the openings run up +z from the cavity
-/// through the top half, so they are drilled from its +z face.
+/// The openings `p` drills ([`Mold::drilled_openings`]) as holes for its
+/// setup with `up` towards the spindle: from its +z face, none otherwise.
 fn drill_holes(mold: &Mold, p: &MoldPiece, up: &Vector3<f64>) -> Vec<DrillHole> {
-    let top_half = p.kind == PieceKind::Half && p.pull_direction == [0.0, 0.0, 1.0];
-    if !top_half || (up - Vector3::z()).norm() > 1e-12 {
+    if (up - Vector3::z()).norm() > 1e-12 {
         return Vec::new();
     }
-    std::iter::once(&mold.sprue)
-        .chain(&mold.vents)
+    mold.drilled_openings(p)
+        .into_iter()
         .filter_map(|o| {
             Some(DrillHole {
                 name: o.name.clone(),
@@ -84,9 +82,7 @@ fn setups_of(mold: &Mold, p: &MoldPiece, material: &str) -> Vec<PieceToMachine> 
 
 /// `mesh` rotated so that `up` points along +z.
 fn turned_up(mesh: &Mesh, up: &Vector3<f64>) -> Option<Mesh> {
-    let up = up.try_normalize(1e-12)?;
-    let rot = Rotation3::rotation_between(&up, &Vector3::z())
-        .unwrap_or_else(|| Rotation3::from_axis_angle(&Vector3::x_axis(), std::f64::consts::PI));
+    let rot = machining_rotation(&up.try_normalize(1e-12)?);
     Some(Mesh::new(
         mesh.vertices
             .iter()
