@@ -371,6 +371,29 @@ mod tests {
         );
     }
 
+    /// A design design_space's random search drew: at 79.8 deg with a
+    /// 1.47 mm gap the lug bars had a negative width (−0.43 mm) and the
+    /// build failed on an inverted box; the range is now rejected.
+    #[test]
+    fn a_range_too_wide_for_the_lug_bars_is_rejected_naming_the_range() {
+        let m = err(DesignInput {
+            servo: Some("xl330-m288".into()),
+            cutter_diameter_mm: Some(1.2139433834042272),
+            joint_gap_mm: Some(1.4673100395881766),
+            pin_diameter_mm: Some(3.5500095447801416),
+            wall_mm: Some(2.337123281863299),
+            component_clearance_mm: Some(1.518492123692528),
+            joint_range_deg: Some(79.83346653139778),
+            max_width_mm: Some(52.06316039966711),
+            ..Default::default()
+        });
+        assert!(
+            m.starts_with("joint_range_deg = 79.83") && m.contains("lugs' bars would be -0.43 mm"),
+            "{m}"
+        );
+        assert!(!m.contains('\n'), "{m}");
+    }
+
     #[test]
     fn unknown_names_are_rejected_naming_field_value_and_known_names() {
         let m = err(DesignInput {

@@ -1368,6 +1368,21 @@ impl Layout {
 /// width (a servo too big for any layout), before any geometry is built.
 pub fn check_layout_fits(d: &ResolvedDesign) -> Result<(), DesignError> {
     let l = layout(d);
+    // Each lug's bar narrows as the range widens (it keeps the two halves'
+    // bars apart at the range's end, `lug_bar_half`); at a wide enough
+    // range and gap it has no width left and the lug cannot be built. (A
+    // bar narrower than the cutter still builds: the wall checks flag it.)
+    let bar = 2.0 * l.lug_bar_half;
+    if bar <= 0.0 {
+        return Err(DesignError::bad(
+            "joint_range_deg",
+            d.joint_range_deg,
+            format!(
+                "the U-joint lugs' bars would be {bar:.2} mm wide at this range with joint_gap_mm = {}; allowed: a range narrow enough that the bars keep some width (narrow the range or the gap)",
+                d.joint_gap_mm
+            ),
+        ));
+    }
     // The width first: a wall or servo that makes the module too wide also
     // lengthens the lever arms, and the width is what the user changed.
     let w = l.width_over_rods();
