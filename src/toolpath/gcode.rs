@@ -47,13 +47,44 @@ fn put_num(out: &mut String, v: f64) {
         return;
     }
     let steps = (v * 1e4).round() as i64;
-    let sign = if steps < 0 { "-" } else { "" };
+    if steps < 0 {
+        out.push('-');
+    }
+    // The digits by hand: `write!` with its formatter machinery was a
+    // twentieth of the toolpath stage.
     let a = steps.unsigned_abs();
-    let _ = write!(out, "{sign}{}.{:04}", a / 10_000, a % 10_000);
+    let mut digits = [0u8; 24];
+    let mut rest = a;
+    for d in &mut digits[..4] {
+        *d = b'0' + (rest % 10) as u8;
+        rest /= 10;
+    }
+    digits[4] = b'.';
+    let mut n = 5;
+    loop {
+        digits[n] = b'0' + (rest % 10) as u8;
+        rest /= 10;
+        n += 1;
+        if rest == 0 {
+            break;
+        }
+    }
+    out.extend(digits[..n].iter().rev().map(|&d| d as char));
 }
 
-/// The program text for `ops`, in the order given.
+/// The program text for `ops`, in the order given: [`write_header`],
+/// [`write_operations`] and [`write_footer`].
 pub fn write_program(h: &ProgramHeader, ops: &[Operation]) -> String {
+    let mut g = write_header(h, ops);
+    write_operations(&mut g, ops, 1, None, h.safe_z);
+    write_footer(&mut g, h);
+    g
+}
+
+/// The program's start: its name, setup and stock, the tools `ops` use
+/// (each once, in the order first used), the modal settings and the
+/// rapid to the safe height.
+pub fn write_header<'a>(h: &ProgramHeader, ops: impl IntoIterator<Item = &'a Operation>) -> String {
     let mut g = String::new();
     let _ = writeln!(g, "%");
     let _ = writeln!(g, "(modgen mold toolpath: {})", h.piece);
@@ -87,10 +118,30 @@ pub fn write_program(h: &ProgramHeader, ops: &[Operation]) -> String {
     }
     let _ = writeln!(g, "G17 G21 G40 G49 G54 G80 G90 G94");
     let _ = writeln!(g, "G0 Z{}", num(h.safe_z));
-    let mut current_tool = None;
+    g
+}
+
+/// Appends the operations `ops`, numbered from `first_number`, with
+/// `spindle` the tool loaded before them (`None`: none yet) and tool
+/// changes at `safe_z`; returns the tool loaded after them. A program written in parts this way is the
+/// same text as written whole.
+pub fn write_operations(
+    g: &mut String,
+    ops: &[Operation],
+    first_number: usize,
+    spindle: Option<u32>,
+    safe_z: f64,
+) -> Option<u32> {
+    let mut current_tool = spindle;
     for (k, op) in ops.iter().enumerate() {
         let t = &op.tool;
-        let _ = writeln!(g, "(operation {}: {:?} with T{})", k + 1, op.kind, t.number);
+        let _ = writeln!(
+            g,
+            "(operation {}: {:?} with T{})",
+            first_number + k,
+            op.kind,
+            t.number
+        );
         if current_tool != Some(t.number) {
             if current_tool.is_some() {
                 let _ = writeln!(g, "M5");
@@ -98,17 +149,17 @@ pub fn write_program(h: &ProgramHeader, ops: &[Operation]) -> String {
             let _ = writeln!(g, "T{} M6", t.number);
             let _ = writeln!(g, "G43 H{}", t.number);
             let _ = writeln!(g, "S{:.0} M3", t.spindle_rpm);
-            let _ = writeln!(g, "G0 Z{}", num(h.safe_z));
+            let _ = writeln!(g, "G0 Z{}", num(safe_z));
             current_tool = Some(t.number);
         }
         let mut feed: Option<f64> = None;
         for m in &op.moves {
             g.push_str(if m.rapid { "G0 X" } else { "G1 X" });
-            put_num(&mut g, m.to[0]);
+            put_num(g, m.to[0]);
             g.push_str(" Y");
-            put_num(&mut g, m.to[1]);
+            put_num(g, m.to[1]);
             g.push_str(" Z");
-            put_num(&mut g, m.to[2]);
+            put_num(g, m.to[2]);
             if !m.rapid && feed != Some(m.feed_mm_per_min) {
                 feed = Some(m.feed_mm_per_min);
                 let _ = write!(g, " F{:.1}", m.feed_mm_per_min);
@@ -116,11 +167,15 @@ pub fn write_program(h: &ProgramHeader, ops: &[Operation]) -> String {
             g.push('\n');
         }
     }
+    current_tool
+}
+
+/// Appends the program's end: spindle off, up to the safe height, end.
+pub fn write_footer(g: &mut String, h: &ProgramHeader) {
     let _ = writeln!(g, "M5");
     let _ = writeln!(g, "G0 Z{}", num(h.safe_z));
     let _ = writeln!(g, "M2");
     let _ = writeln!(g, "%");
-    g
 }
 
 /// A LinuxCNC tool table for `tools`: pocket = tool number, D the diameter
@@ -150,12 +205,38 @@ pub type ToolMoves = (u32, Vec<(Segment, f64)>);
 /// the first are a group of tool 0), starting from `start` (the position
 /// before the first move).
 pub fn read_program(text: &str, start: [f64; 3]) -> Result<Vec<ToolMoves>, ToolpathError> {
+    read_program_from(
+        text,
+        ReadFrom {
+            position: start,
+            tool: 0,
+            line: 0,
+        },
+    )
+}
+
+/// Where a reading starts: a program's text from an `(operation N: ...)`
+/// line on is read on its own from the state the text before it left
+/// (its moves all start with their G0/G1 and each operation's first feed
+/// move carries its feed, so the position and the tool are that state).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ReadFrom {
+    /// The tool's position before the first move, mm.
+    pub position: [f64; 3],
+    /// The tool loaded (0: none).
+    pub tool: u32,
+    /// Lines of the program before the text (for the line numbers of errors).
+    pub line: usize,
+}
+
+/// [`read_program`] of a part of a program, from the state `from`.
+pub fn read_program_from(text: &str, from: ReadFrom) -> Result<Vec<ToolMoves>, ToolpathError> {
     let mut out: Vec<ToolMoves> = Vec::new();
-    let mut pos = start;
-    let (mut motion, mut feed, mut tool) = (None::<u8>, 0.0f64, 0u32);
+    let mut pos = from.position;
+    let (mut motion, mut feed, mut tool) = (None::<u8>, 0.0f64, from.tool);
     for (n, raw) in text.lines().enumerate() {
         let err = |reason: String| ToolpathError::GCode {
-            line: n + 1,
+            line: from.line + n + 1,
             reason,
         };
         if raw.trim_start().starts_with("(operation ") {
@@ -177,7 +258,7 @@ pub fn read_program(text: &str, start: [f64; 3]) -> Result<Vec<ToolMoves>, Toolp
         let mut moved = false;
         for w in line.split_whitespace() {
             let (letter, value) = w.split_at(1);
-            let v: f64 = value.parse().map_err(|_| err(format!("bad word {w}")))?;
+            let v = word_value(value).ok_or_else(|| err(format!("bad word {w}")))?;
             match letter {
                 "G" if v == 0.0 => motion = Some(0),
                 "G" if v == 1.0 => motion = Some(1),
@@ -224,6 +305,40 @@ pub fn read_program(text: &str, start: [f64; 3]) -> Result<Vec<ToolMoves>, Toolp
     Ok(out)
 }
 
+/// A word's number, as `str::parse::<f64>` reads it. The program's own
+/// numbers (a sign, at most 15 digits, a point) take the exact fast path:
+/// the digits as an integer over a power of ten, both exact in an f64, so
+/// the one rounding of the division gives the correctly rounded value the
+/// standard parser returns (Clinger's fast path); anything else goes to
+/// that parser.
+fn word_value(value: &str) -> Option<f64> {
+    const POW10: [f64; 16] = [
+        1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15,
+    ];
+    let bytes = value.as_bytes();
+    let (negative, digits) = match bytes.first() {
+        Some(b'-') => (true, &bytes[1..]),
+        _ => (false, bytes),
+    };
+    let (mut mantissa, mut count, mut decimals, mut point) = (0u64, 0usize, 0usize, false);
+    for &c in digits {
+        match c {
+            b'0'..=b'9' if count < 15 => {
+                mantissa = mantissa * 10 + u64::from(c - b'0');
+                count += 1;
+                decimals += usize::from(point);
+            }
+            b'.' if !point => point = true,
+            _ => return value.parse().ok(),
+        }
+    }
+    if count == 0 {
+        return value.parse().ok();
+    }
+    let v = mantissa as f64 / POW10[decimals];
+    Some(if negative { -v } else { v })
+}
+
 /// The segments of `moves` from `from` (for simulating without a program).
 pub fn segments(from: [f64; 3], moves: &[Move]) -> Vec<Segment> {
     let mut p = from;
@@ -243,7 +358,43 @@ pub fn segments(from: [f64; 3], moves: &[Move]) -> Vec<Segment> {
 
 #[cfg(test)]
 mod tests {
-    use super::{num, read_program};
+    use super::{num, read_program, word_value};
+
+    #[test]
+    fn words_read_as_the_standard_parser_reads_them() {
+        for w in [
+            "0",
+            "1",
+            "-0",
+            "12.5",
+            "-2.9250",
+            "106.8427",
+            "0.0001",
+            "-0.0000",
+            "576.0",
+            "12000",
+            "123456789012.345",
+            "1234567890123456",
+            "1e3",
+            ".5",
+            "5.",
+            "-",
+            "",
+            "1.2.3",
+            "+4",
+            "0.30000000000000004",
+        ] {
+            let want: Option<f64> = w.parse().ok();
+            let got = word_value(w);
+            assert_eq!(got.map(f64::to_bits), want.map(f64::to_bits), "{w}");
+        }
+        // Every 4-decimal number the writer prints reads back bit for bit.
+        for k in -200_000i64..200_000 {
+            let v = k as f64 * 0.000_37 + 0.5 * k.signum() as f64;
+            let text = num(v);
+            assert_eq!(word_value(&text), text.parse().ok(), "{text}");
+        }
+    }
 
     #[test]
     fn numbers_print_to_a_tenth_of_a_micrometre_with_no_negative_zero() {
@@ -256,6 +407,9 @@ mod tests {
             (-0.0123, "-0.0123"),
             (106.84270001, "106.8427"),
             (-17.4, "-17.4000"),
+            (0.5, "0.5000"),
+            (12345.06789, "12345.0679"),
+            (-1e9, "-1000000000.0000"),
         ] {
             assert_eq!(num(v), want, "{v}");
         }

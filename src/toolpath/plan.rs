@@ -4,7 +4,9 @@
 use super::cutter::{CutterShape, Tool};
 use super::drilling::{drilled_floor, drilling, DrillHole};
 use super::drop_cutter::DropCutter;
-use super::gcode::{tool_table, write_program, ProgramHeader};
+use super::gcode::{
+    tool_table, write_footer, write_header, write_operations, ProgramHeader, ReadFrom,
+};
 use super::height_grid::HeightGrid;
 use super::path::{CellMask, ClSurface, Clearance, Operation, OperationKind};
 use super::raster::{passes_operation, raster_rows};
@@ -12,7 +14,7 @@ use super::reach::{dilate, left_mask, reachable_surface, Reach};
 use super::roughing::{roughing, RoughingPlan};
 use super::simulate::{cut, Segment, SimulationLog};
 use super::time_estimate::path_time;
-use super::verify::{compare, simulate_operations_from, simulate_program, Verification};
+use super::verify::{compare, simulate_text, Verification};
 use super::waterline::{waterlines, ClGrid};
 use super::{PieceToMachine, ToolpathError, ToolpathOptions};
 use crate::catalog::{Cutter, Machining};
@@ -512,10 +514,26 @@ pub fn plan_piece(
         safe_z: clear.safe_z,
     };
     let start = [0.0, 0.0, clear.safe_z];
-    let program = write_program(&header, &ops);
-    let (program, sim, log) = add_rest_plunges(
-        &f, &header, &mut ops, drill_ops, program, &tools, &balls, clear, limit, start,
+    // The header lists the passes' and the drills' tools: the plunges'
+    // balls are among the passes' (their simulation finds them in `tools`).
+    let mut program = write_header(&header, ops.iter().chain(&drill_ops));
+    let from = ReadFrom {
+        position: start,
+        tool: 0,
+        line: program.lines().count(),
+    };
+    let mut body = String::new();
+    let spindle = write_operations(&mut body, &ops, 1, None, clear.safe_z);
+    let written = Written {
+        text: body,
+        from,
+        spindle,
+    };
+    let (body, sim, log) = add_rest_plunges(
+        &f, &mut ops, drill_ops, written, &tools, &balls, clear, limit,
     )?;
+    program.push_str(&body);
+    write_footer(&mut program, &header);
     let verification = compare(
         &sim,
         &f.target,
@@ -544,31 +562,46 @@ pub fn plan_piece(
     })
 }
 
-/// Simulates `program` (the passes `ops`), adds rest plunges where the
-/// passes still left material a ball reaches (the smallest ball first)
-/// and then the drilling, and returns the final program with its
-/// simulated stock and log: the program's own text is what is verified,
-/// its plunges and drilling read back and simulated onto what its passes
-/// left.
-// The frame, the program and its operations and tools, the balls, and the
+/// The text of a program's operations so far: where its reading starts
+/// and the tool loaded at its end.
+struct Written {
+    text: String,
+    from: ReadFrom,
+    spindle: Option<u32>,
+}
+
+/// Simulates the passes' text `written` (of `ops`), adds rest plunges
+/// where the passes still left material a ball reaches (the smallest ball
+/// first) and then the drilling, and returns the operations' whole text
+/// with its simulated stock and log: the program's own text is what is
+/// verified, each part read back once, the plunges and drilling from the
+/// state the passes left.
+// The frame, the operations, their text and tools, the balls, and the
 // settings of one setup's verification.
 #[allow(clippy::too_many_arguments)]
 fn add_rest_plunges(
     f: &Frame,
-    header: &ProgramHeader,
     ops: &mut Vec<Operation>,
     drill_ops: Vec<Operation>,
-    program: String,
+    written: Written,
     tools: &[Tool],
     balls: &[(Ball, Option<Reach>)],
     clear: Clearance,
     limit: f64,
-    start: [f64; 3],
 ) -> Result<(String, HeightGrid, SimulationLog), ToolpathError> {
-    let (passes_sim, passes_log) = simulate_program(&program, tools, &f.target, 0.0, start)?;
-    let mut sim = passes_sim.clone();
-    let mut scratch_log = passes_log.clone();
-    let mut plunge_ops = Vec::new();
+    let Written {
+        mut text,
+        from,
+        spindle,
+    } = written;
+    // A level stock at the top (work z = 0).
+    let mut sim = f.target.clone();
+    sim.z.iter_mut().for_each(|z| *z = 0.0);
+    let mut log = SimulationLog::default();
+    simulate_text(&mut sim, &mut log, &text, tools, from)?;
+    let mut scratch = sim.clone();
+    let mut scratch_log = log.clone();
+    let mut extra = Vec::new();
     for (ball, reach) in balls.iter().rev() {
         let cl = ball.cl(f);
         let computed;
@@ -579,32 +612,39 @@ fn add_rest_plunges(
                 &computed
             }
         };
-        let pts = plunge_points(&sim, &f.leftover_target, limit, ball.tool, reach);
+        let pts = plunge_points(&scratch, &f.leftover_target, limit, ball.tool, reach);
         if !pts.is_empty() {
             let passes: Vec<Vec<[f64; 3]>> = pts.into_iter().map(|p| vec![p]).collect();
             let op = passes_operation(OperationKind::RestPlunge, ball.tool, &cl, &passes, clear);
             // What this tool's plunges leave is what the next tool sees
-            // (cut in memory here; the whole program is simulated from its
-            // text below).
+            // (cut in memory here; their text is simulated below).
             cut(
-                &mut sim,
+                &mut scratch,
                 ball.tool,
                 &segments(&op.moves, clear.safe_z),
                 &mut scratch_log,
             );
-            plunge_ops.push(op);
+            extra.push(op);
         }
     }
-    let (mut sim, mut log) = (passes_sim, passes_log);
-    if plunge_ops.is_empty() && drill_ops.is_empty() {
-        return Ok((program, sim, log));
+    extra.extend(drill_ops);
+    if extra.is_empty() {
+        return Ok((text, sim, log));
     }
-    let passes = ops.len();
-    ops.extend(plunge_ops);
-    ops.extend(drill_ops);
-    let program = write_program(header, ops);
-    simulate_operations_from(&mut sim, &mut log, &program, tools, start, passes)?;
-    Ok((program, sim, log))
+    let tail_from = ReadFrom {
+        position: ops
+            .last()
+            .and_then(|o| o.moves.last())
+            .map_or(from.position, |m| m.to),
+        tool: spindle.unwrap_or(0),
+        line: from.line + text.lines().count(),
+    };
+    let mut tail = String::new();
+    write_operations(&mut tail, &extra, ops.len() + 1, spindle, clear.safe_z);
+    simulate_text(&mut sim, &mut log, &tail, tools, tail_from)?;
+    text.push_str(&tail);
+    ops.extend(extra);
+    Ok((text, sim, log))
 }
 
 /// The drilling operations of `holes` (work frame): one per catalog drill,

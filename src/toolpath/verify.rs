@@ -8,7 +8,7 @@
 //! as the wall's height.
 
 use super::cutter::Tool;
-use super::gcode::read_program;
+use super::gcode::{read_program_from, ReadFrom};
 use super::height_grid::HeightGrid;
 use super::simulate::{cut, Segment, SimulationLog};
 use super::ToolpathError;
@@ -54,26 +54,31 @@ pub fn simulate_program(
     let mut stock = target.clone();
     stock.z.iter_mut().for_each(|z| *z = top_z);
     let mut log = SimulationLog::default();
-    simulate_operations_from(&mut stock, &mut log, program, tools, start, 0)?;
+    let from = ReadFrom {
+        position: start,
+        tool: 0,
+        line: 0,
+    };
+    simulate_text(&mut stock, &mut log, program, tools, from)?;
     Ok((stock, log))
 }
 
-/// Simulates the operations of `program` from the `first`-th on (0-based)
-/// onto `stock`, appending to `log`: with `stock` and `log` what the
-/// operations before it left, the result is the whole program's.
-pub fn simulate_operations_from(
+/// Simulates the program text `text` (a whole program, or the part of
+/// one from an operation on, read from the state `from`) onto `stock`,
+/// appending to `log`: with `stock` and `log` what the text before it
+/// left, the result is the whole program's.
+pub fn simulate_text(
     stock: &mut HeightGrid,
     log: &mut SimulationLog,
-    program: &str,
+    text: &str,
     tools: &[Tool],
-    start: [f64; 3],
-    first: usize,
+    from: ReadFrom,
 ) -> Result<(), ToolpathError> {
-    let groups = read_program(program, start)?
+    let groups = read_program_from(text, from)?
         .into_iter()
         // Rapids before the first tool change cut nothing.
         .filter(|(number, moves)| !(*number == 0 && moves.iter().all(|(s, _)| s.rapid)));
-    for (number, moves) in groups.skip(first) {
+    for (number, moves) in groups {
         let tool = tools
             .iter()
             .find(|t| t.number == number)
