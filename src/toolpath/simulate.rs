@@ -183,10 +183,15 @@ fn cut_band(
         let Some((j0, j1)) = g.span(1, ya - r, yb + r) else {
             continue;
         };
+        let (j0, j1) = (j0.max(j_first), j1.min(j_last));
+        if j0 > j1 {
+            continue; // the move's rows are another band's
+        }
         let z_low = s.from[2].min(s.to[2]);
-        for j in j0.max(j_first)..=j1.min(j_last) {
+        let capsule = Capsule::new(s, r);
+        for j in j0..=j1 {
             let cy = g.y0 + j as f64 * g.cell_mm;
-            let Some((xa, xb)) = capsule_row(s, r, cy) else {
+            let Some((xa, xb)) = capsule.row(cy) else {
                 continue;
             };
             let Some((i0, i1)) = g.span(0, xa - ROW_PAD_MM, xb + ROW_PAD_MM) else {
@@ -253,41 +258,61 @@ fn nearest(s: &Segment, cx: f64, cy: f64) -> f64 {
 /// below a cell.
 const ROW_PAD_MM: f64 = 1e-6;
 
-/// The x interval where the line y = `cy` meets the disc of radius `r`
-/// swept along the move's (x, y) projection: the union of the two end
-/// discs and the band between them (all convex, so their hull in the row
-/// is the interval from the least low end to the greatest high end).
-fn capsule_row(s: &Segment, r: f64, cy: f64) -> Option<(f64, f64)> {
-    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-    for p in [s.from, s.to] {
-        let dy = cy - p[1];
-        if dy.abs() <= r {
-            let w = (r * r - dy * dy).sqrt();
-            lo = lo.min(p[0] - w);
-            hi = hi.max(p[0] + w);
+/// The disc of radius `r` swept along a move's (x, y) projection: the two
+/// end discs and the band between them, the band's corners worked out
+/// once per move (in order round it).
+struct Capsule {
+    ends: [[f64; 2]; 2],
+    r: f64,
+    corners: Option<[[f64; 2]; 4]>,
+}
+
+impl Capsule {
+    fn new(s: &Segment, r: f64) -> Capsule {
+        let (ux, uy) = (s.to[0] - s.from[0], s.to[1] - s.from[1]);
+        let len = (ux * ux + uy * uy).sqrt();
+        let corners = (len > 1e-12).then(|| {
+            let (nx, ny) = (-uy / len * r, ux / len * r);
+            [
+                [s.from[0] + nx, s.from[1] + ny],
+                [s.to[0] + nx, s.to[1] + ny],
+                [s.to[0] - nx, s.to[1] - ny],
+                [s.from[0] - nx, s.from[1] - ny],
+            ]
+        });
+        Capsule {
+            ends: [[s.from[0], s.from[1]], [s.to[0], s.to[1]]],
+            r,
+            corners,
         }
     }
-    let (ux, uy) = (s.to[0] - s.from[0], s.to[1] - s.from[1]);
-    let len = (ux * ux + uy * uy).sqrt();
-    if len > 1e-12 {
-        // The band's corners, in order round it.
-        let (nx, ny) = (-uy / len * r, ux / len * r);
-        let c = [
-            [s.from[0] + nx, s.from[1] + ny],
-            [s.to[0] + nx, s.to[1] + ny],
-            [s.to[0] - nx, s.to[1] - ny],
-            [s.from[0] - nx, s.from[1] - ny],
-        ];
-        for e in 0..4 {
-            let (a, b) = (c[e], c[(e + 1) % 4]);
-            if (a[1] - cy) * (b[1] - cy) <= 0.0 && a[1] != b[1] {
-                let x = a[0] + (cy - a[1]) / (b[1] - a[1]) * (b[0] - a[0]);
-                lo = lo.min(x);
-                hi = hi.max(x);
+
+    /// The x interval where the line y = `cy` meets the capsule (all its
+    /// parts are convex, so their hull in the row is the interval from the
+    /// least low end to the greatest high end).
+    fn row(&self, cy: f64) -> Option<(f64, f64)> {
+        let r = self.r;
+        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+        for p in &self.ends {
+            let dy = cy - p[1];
+            if dy.abs() <= r {
+                let w = (r * r - dy * dy).sqrt();
+                lo = lo.min(p[0] - w);
+                hi = hi.max(p[0] + w);
             }
         }
+        if let Some(c) = &self.corners {
+            for e in 0..4 {
+                let (a, b) = (c[e], c[(e + 1) % 4]);
+                if (a[1] - cy) * (b[1] - cy) <= 0.0 && a[1] != b[1] {
+                    let x = a[0] + (cy - a[1]) / (b[1] - a[1]) * (b[0] - a[0]);
+                    lo = lo.min(x);
+                    hi = hi.max(x);
+                }
+            }
+        }
+        (lo <= hi).then_some((lo, hi))
     }
-    (lo <= hi).then_some((lo, hi))
 }
 
 #[cfg(test)]

@@ -46,6 +46,34 @@ impl ClGrid {
     }
 }
 
+/// The heights found on one edge, by the midpoint's (x, y) bits.
+type Memo = HashMap<[u64; 2], f64, std::hash::BuildHasherDefault<BitsHasher>>;
+
+/// A hasher for a few keys of float bits, looked up millions of times:
+/// a multiply-rotate mix (the scheme of rustc's FxHash), where the
+/// standard SipHash, built against hostile keys, was a fiftieth of the
+/// toolpath stage. Only lookups read the map, so its order matters not.
+#[derive(Default)]
+struct BitsHasher(u64);
+
+impl std::hash::Hasher for BitsHasher {
+    fn write(&mut self, bytes: &[u8]) {
+        for chunk in bytes.chunks(8) {
+            let mut word = [0u8; 8];
+            word[..chunk.len()].copy_from_slice(chunk);
+            self.write_u64(u64::from_le_bytes(word));
+        }
+    }
+
+    fn write_u64(&mut self, v: u64) {
+        self.0 = (self.0.rotate_left(5) ^ v).wrapping_mul(0x51_7c_c1_b7_27_22_0a_95);
+    }
+
+    fn finish(&self) -> u64 {
+        self.0
+    }
+}
+
 /// Point on the edge from a to b (heights za ≤ level < zb or the reverse)
 /// where the tool at `level` just clears the surface.
 ///
@@ -61,7 +89,7 @@ fn crossing(
     b: [f64; 2],
     za: f64,
     level: f64,
-    memo: &mut HashMap<[u64; 2], f64>,
+    memo: &mut Memo,
 ) -> [f64; 3] {
     // Keep `safe` at a height not above the level.
     let (mut safe, mut over) = if za <= level { (a, b) } else { (b, a) };
@@ -145,7 +173,7 @@ pub fn waterlines(
     let placed: Vec<Vec<(usize, usize, [f64; 3])>> = groups
         .par_iter()
         .map(|g| {
-            let mut memo = HashMap::new();
+            let mut memo = Memo::default();
             g.iter()
                 .map(|&(_, l, k)| {
                     let x = &cells[l].crossings[k];
