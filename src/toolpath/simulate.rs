@@ -109,33 +109,28 @@ fn lowest_over(shape: CutterShape, r: f64, s: &Segment, cx: f64, cy: f64) -> Opt
 
 /// Cuts `stock` with `tool` along `segments`. Rapid moves do not cut; a
 /// rapid whose cutter dips below the stock is logged (more than 1 µm).
-/// Bands of rows are cut on the available cores (each band sees every
-/// move, so the result is the same as on one).
+/// Bands of rows are cut on the thread pool (each band sees every move,
+/// so the result is the same as on one band): inside the toolpath stage,
+/// whose pieces already keep every core busy, a band mostly runs on the
+/// thread that asked for it instead of on threads of its own.
 pub fn cut(stock: &mut HeightGrid, tool: &Tool, segments: &[Segment], log: &mut SimulationLog) {
-    let threads = std::thread::available_parallelism()
-        .map_or(1, |n| n.get())
-        .clamp(1, 8);
-    let rows_per = stock.ny.div_ceil(threads).max(1);
+    use rayon::prelude::*;
+    let bands = rayon::current_num_threads().clamp(1, 8);
+    let rows_per = stock.ny.div_ceil(bands).max(1);
     let nx = stock.nx;
     let geometry = stock.clone_shape();
+    let band_worst: Vec<Vec<f64>> = stock
+        .z
+        .par_chunks_mut(rows_per * nx)
+        .enumerate()
+        .map(|(band, rows)| cut_band(&geometry, band * rows_per, rows, tool, segments))
+        .collect();
     let mut worst = vec![0.0f64; segments.len()];
-    std::thread::scope(|scope| {
-        let handles: Vec<_> = stock
-            .z
-            .chunks_mut(rows_per * nx)
-            .enumerate()
-            .map(|(band, rows)| {
-                let g = &geometry;
-                scope.spawn(move || cut_band(g, band * rows_per, rows, tool, segments))
-            })
-            .collect();
-        for h in handles {
-            let band_worst = h.join().expect("a simulation band does not panic");
-            for (w, b) in worst.iter_mut().zip(band_worst) {
-                *w = w.max(b);
-            }
+    for b in band_worst {
+        for (w, b) in worst.iter_mut().zip(b) {
+            *w = w.max(b);
         }
-    });
+    }
     for w in worst {
         if w > 1e-3 {
             log.rapid_collisions += 1;
