@@ -100,6 +100,12 @@ impl TriangleSoup {
         (dist > min_s).then_some(dist)
     }
 
+    /// The three corners of triangle `t`, mm.
+    pub fn triangle_vertices(&self, t: usize) -> [Point3<f64>; 3] {
+        let a = self.a[t];
+        [a, a + self.e1[t], a + self.e2[t]]
+    }
+
     /// The nearest hit past `min_s` on a triangle `keep` accepts: (ray
     /// parameter, triangle).
     pub fn first_hit(

@@ -23,6 +23,7 @@ pub mod manifest;
 pub mod openings;
 mod parting;
 mod sides;
+mod slivers;
 pub use sides::{faces_cut_from, machining_rotation};
 pub mod solids;
 mod stage1;

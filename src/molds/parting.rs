@@ -4,11 +4,13 @@
 //! round registration keys standing on the bottom. Stage 1 steps it for one
 //! casing, stage 2 for both casings' steps at once.
 
+use super::slivers::{widening_slabs, Clearance};
 use super::solids::{block, keys, z_slab, OVERSHOOT_MM};
 use super::stage1::KEY_HEIGHT_PER_CUTTER;
 use super::KEY_DIAMETER_PER_CUTTER;
+use crate::checks::raycast::TriangleSoup;
 use crate::geometry::{difference, union, union_all, Aabb, GeometryError, Mesh};
-use nalgebra::Point3;
+use nalgebra::{Point3, Vector3};
 
 /// Where the parting surface leaves the plane.
 pub(super) struct PartingRegions<'a> {
@@ -35,6 +37,19 @@ pub(super) fn halves(
         max: Point3::from(c.max.coords.zip_map(&bb.max.coords, f64::min)),
     };
     let solid = |b: Aabb| (0..3).all(|i| b.max[i] > b.min[i]).then_some(b);
+    // A step whose side face passes closer to what is taken than the
+    // cutter would leave a fin of board there: its faces move out first.
+    let soup = TriangleSoup::new(taken);
+    let clearance = Clearance {
+        taken: &soup,
+        cutter_mm: cutter,
+        block: bb,
+    };
+    let step = |c: Aabb, pull: Vector3<f64>| {
+        let mut boxes = vec![c];
+        boxes.extend(widening_slabs(&c, &clearance, &pull));
+        boxes
+    };
     // Each cut's board below the plane, clipped to the block, reaching 1 mm
     // above the plane so it overlaps the upper slab instead of meeting it.
     let tongues: Vec<Mesh> = regions
@@ -43,10 +58,14 @@ pub(super) fn halves(
         .filter(|c| c.min.z < plane)
         .filter_map(|c| {
             let mut t = clip(c);
-            t.max.z = plane + OVERSHOOT_MM;
+            t.max.z = plane;
             solid(t)
         })
-        .map(|t| block(&t))
+        .flat_map(|t| step(t, Vector3::z()))
+        .map(|mut t| {
+            t.max.z = plane + OVERSHOOT_MM;
+            block(&t)
+        })
         .collect::<Result<_, _>>()?;
     // Under-hangs start on the plane: the bottom's face there stays flush.
     let hangs: Vec<Mesh> = regions
@@ -58,6 +77,7 @@ pub(super) fn halves(
             h.min.z = h.min.z.max(plane);
             solid(h)
         })
+        .flat_map(|h| step(h, -Vector3::z()))
         .map(|h| block(&h))
         .collect::<Result<_, _>>()?;
     let mut upper = block(&z_slab(bb, plane, true))?;

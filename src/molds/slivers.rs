@@ -1,0 +1,301 @@
+//! Slivers of board beside a step of the parting surface.
+//!
+//! Each step is a box: board the top half takes below the parting plane
+//! (a cut open to the top, the space over a low bracket) or the bottom
+//! half takes above it (the space under a hanging feature). Where a side
+//! face of such a box passes closer to a solid taken out of the board (the
+//! cavity, a core, an opening, in stage 2 an insert or a side piece) than
+//! the mold cutter, the board the step leaves its half between the two is
+//! a fin the cutter cannot leave and the board would not survive (a core
+//! pin 0.36 mm inside a bracket's step; a bracket pad's end 0.5 mm inside
+//! its step).
+//!
+//! The rule, the same for every step: the face moves out by what the
+//! thinnest board behind it lacks of a cutter, so the half gets a wall the
+//! cutter can leave and the other half a step face it can mill. It never
+//! moves in: that would hand the step's own board, which it exists to
+//! carry, to the other half. The move is a slab added to the step over the
+//! span of the face where the board is thin (full height), and it is only
+//! made where the board it adds still leaves the cast part along the
+//! half's pull (a slab under a lug's bar would lock the half); a sliver
+//! that no such slab clears is left for the wall check to report.
+//!
+//! The thickness is measured as the wall check measures it: across the
+//! face, along its normal, on a grid of rays over the face.
+
+use crate::checks::raycast::TriangleSoup;
+use crate::geometry::Aabb;
+use nalgebra::{Point3, Vector3};
+
+/// Spacing of the rays over a face, mm (the machinability grid's cell).
+const RAY_SPACING_MM: f64 = 0.2;
+/// Board thinner than this is a face meeting a solid flush, not a sliver,
+/// mm (a micrometre: the kernel's rounding, and the faces the parts stage
+/// sets a hair apart).
+const FLUSH_MM: f64 = 1e-3;
+/// What a widened wall gets over a cutter, mm (so it is never a rounding
+/// short of one).
+const WIDEN_MARGIN_MM: f64 = 0.01;
+/// How far a slab reaches back into the step it grows from, mm: the two
+/// overlap instead of meeting flush, and two slabs at a corner overlap
+/// there instead of touching along an edge (a union that is no manifold).
+const OVERLAP_MM: f64 = 0.01;
+/// Most slabs one face grows (each can bring the next solid within a
+/// cutter of its face).
+const MAX_MOVES: usize = 8;
+/// Halvings that find where a slab ends along its face, to
+/// [`RAY_SPACING_MM`] / 2^30.
+const BISECTIONS: usize = 30;
+/// Furthest a slab's end moves onto a facet corner, mm.
+const SNAP_MM: f64 = 1e-6;
+/// Spacing of the points a slab's sweep is tested from, mm.
+const SWEEP_SPACING_MM: f64 = 0.4;
+/// How far inside a slab's faces its sweep's outermost points lie, mm.
+const SWEEP_INSET_MM: f64 = 1e-4;
+
+/// One face of a box: the axis it is normal to and the side (+1: the
+/// `max` face, -1: the `min` face).
+#[derive(Debug, Clone, Copy)]
+pub(super) struct BoxFace {
+    pub axis: usize,
+    pub side: f64,
+}
+
+/// The faces of a box normal to x and y: the ones across which the wall
+/// check measures a half's board (the halves are milled along z).
+pub(super) const SIDE_FACES: [BoxFace; 4] = [
+    BoxFace {
+        axis: 0,
+        side: -1.0,
+    },
+    BoxFace { axis: 0, side: 1.0 },
+    BoxFace {
+        axis: 1,
+        side: -1.0,
+    },
+    BoxFace { axis: 1, side: 1.0 },
+];
+
+/// What a step's faces are cleared against.
+pub(super) struct Clearance<'a> {
+    /// The solids taken out of the board.
+    pub taken: &'a TriangleSoup,
+    /// The thinnest wall the mold cutter leaves, mm.
+    pub cutter_mm: f64,
+    /// The block: no slab reaches past it.
+    pub block: &'a Aabb,
+}
+
+/// What a ray from a point of a face meets.
+enum Run {
+    /// The point lies inside a taken solid: no board there.
+    Inside,
+    /// Board all the way: no solid is met.
+    Clear,
+    /// Board for this length, then a solid.
+    Board(f64),
+}
+
+/// How far the board runs from `origin` along `dir`.
+fn run(taken: &TriangleSoup, origin: &Point3<f64>, dir: &Vector3<f64>) -> Run {
+    match taken.first_hit(origin, dir, 0.0, |_| true) {
+        None => Run::Clear,
+        // A facet met from behind: the ray started inside the solid.
+        Some((_, t)) if taken.normal[t].dot(dir) >= 0.0 => Run::Inside,
+        Some((s, _)) => Run::Board(s),
+    }
+}
+
+fn face_at(b: &Aabb, face: BoxFace) -> f64 {
+    if face.side > 0.0 {
+        b.max[face.axis]
+    } else {
+        b.min[face.axis]
+    }
+}
+
+/// The points of `face` of `b` a ray starts from: the centres of a grid
+/// over its span (clipped to the block).
+fn face_points(b: &Aabb, face: BoxFace, block: &Aabb) -> Vec<Point3<f64>> {
+    let a = face.axis;
+    let others: Vec<usize> = (0..3).filter(|&i| i != a).collect();
+    let spans: Vec<(f64, f64, usize)> = others
+        .iter()
+        .map(|&i| {
+            let (lo, hi) = (b.min[i].max(block.min[i]), b.max[i].min(block.max[i]));
+            let n = ((hi - lo) / RAY_SPACING_MM).ceil().max(1.0) as usize;
+            (lo, hi, n)
+        })
+        .collect();
+    let (u, v) = (spans[0], spans[1]);
+    if u.1 <= u.0 || v.1 <= v.0 {
+        return Vec::new();
+    }
+    let centre =
+        |(lo, hi, n): (f64, f64, usize), k: usize| lo + (hi - lo) * (k as f64 + 0.5) / n as f64;
+    let mut out = Vec::with_capacity(u.2 * v.2);
+    for i in 0..u.2 {
+        for j in 0..v.2 {
+            let mut p = Point3::origin();
+            p[a] = face_at(b, face);
+            p[others[0]] = centre(u, i);
+            p[others[1]] = centre(v, j);
+            out.push(p);
+        }
+    }
+    out
+}
+
+/// The slab one move of `face` of `from` adds, or `None` when the face
+/// leaves no sliver: out by what the thinnest board behind it lacks of a
+/// cutter, over the span along the other horizontal axis where the board
+/// is thin and over the face's whole height. `far_face`: the coordinate of
+/// the step's opposite face (its board ends there).
+fn slab(from: &Aabb, face: BoxFace, far_face: f64, c: &Clearance) -> Option<Aabb> {
+    let (a, o) = (face.axis, 1 - face.axis);
+    let mut inward = Vector3::zeros();
+    inward[a] = -face.side;
+    let at = face_at(from, face);
+    let depth = (at - far_face).abs().min(c.cutter_mm);
+    let board = |p: &Point3<f64>| match run(c.taken, p, &inward) {
+        Run::Board(s) if s < depth => Some(s),
+        _ => None,
+    };
+    let thin: Vec<(Point3<f64>, f64)> = face_points(from, face, c.block)
+        .into_iter()
+        .filter_map(|p| board(&p).filter(|&s| s > FLUSH_MM).map(|s| (p, s)))
+        .collect();
+    let thinnest = thin.iter().map(|t| t.1).fold(f64::INFINITY, f64::min);
+    if !thinnest.is_finite() {
+        return None;
+    }
+    // The slab's ends: where any board at all is left within a cutter (a
+    // sliver tapers to nothing at a tangent).
+    let (lo, hi) = thin_span(&thin, o, (from.min[o], from.max[o]), |p| board(p).is_some());
+    let corners = corner_coordinates(c.taken, o);
+    let mut s = *from;
+    s.min[o] = snapped(lo, &corners).max(from.min[o]);
+    s.max[o] = snapped(hi, &corners).min(from.max[o]);
+    let to = at + face.side * (WIDEN_MARGIN_MM + c.cutter_mm - thinnest);
+    let back = at - face.side * OVERLAP_MM;
+    s.min[a] = back.min(to).max(c.block.min[a]);
+    s.max[a] = back.max(to).min(c.block.max[a]);
+    (s.max[a] - s.min[a] > OVERLAP_MM + FLUSH_MM).then_some(s)
+}
+
+/// The span along axis `o` of a face's thin rays, each end found between
+/// the outermost thin ray and the next one out (or the face's edge) to a
+/// hair, where the board stops being thin: so a slab ends where its sliver
+/// does (at a solid's face or tangent) and leaves none of it beside its
+/// ends.
+fn thin_span(
+    thin: &[(Point3<f64>, f64)],
+    o: usize,
+    edges: (f64, f64),
+    is_thin: impl Fn(&Point3<f64>) -> bool,
+) -> (f64, f64) {
+    let end = |t: Option<&(Point3<f64>, f64)>, edge: f64| {
+        let Some((p, _)) = t else {
+            return edge;
+        };
+        let step = if edge < p[o] {
+            -RAY_SPACING_MM
+        } else {
+            RAY_SPACING_MM
+        };
+        let mut probe = *p;
+        probe[o] = p[o] + step;
+        if (probe[o] - edge) * step.signum() >= 0.0 || is_thin(&probe) {
+            return edge;
+        }
+        let (mut thin_at, mut clear_at) = (p[o], probe[o]);
+        for _ in 0..BISECTIONS {
+            probe[o] = 0.5 * (thin_at + clear_at);
+            if is_thin(&probe) {
+                thin_at = probe[o];
+            } else {
+                clear_at = probe[o];
+            }
+        }
+        clear_at
+    };
+    let first = thin.iter().min_by(|a, b| a.0[o].total_cmp(&b.0[o]));
+    let last = thin.iter().max_by(|a, b| a.0[o].total_cmp(&b.0[o]));
+    (end(first, edges.0), end(last, edges.1))
+}
+
+/// The coordinates along axis `o` of the corners of `taken`'s facets,
+/// sorted.
+fn corner_coordinates(taken: &TriangleSoup, o: usize) -> Vec<f64> {
+    let mut v: Vec<f64> = (0..taken.len())
+        .flat_map(|t| taken.triangle_vertices(t))
+        .map(|p| p[o])
+        .collect();
+    v.sort_by(f64::total_cmp);
+    v
+}
+
+/// `x` moved onto the nearest of `corners` within [`SNAP_MM`]: a slab end
+/// found by halving lies a hair off the face it found, and a hair of board
+/// is a sliver of its own.
+fn snapped(x: f64, corners: &[f64]) -> f64 {
+    let i = corners.partition_point(|&c| c < x);
+    [i.checked_sub(1), Some(i)]
+        .into_iter()
+        .flatten()
+        .filter_map(|k| corners.get(k))
+        .filter(|&&c| (c - x).abs() <= SNAP_MM)
+        .min_by(|a, b| (*a - x).abs().total_cmp(&(*b - x).abs()))
+        .copied()
+        .unwrap_or(x)
+}
+
+/// Whether the board of `slab` (what of it no solid takes) leaves along
+/// `pull` without running into a taken solid, tested from a grid of points
+/// from face to face (a hair inside, so a slab that overlaps a solid by a
+/// hair is tested there too).
+fn sweeps_clear(slab: &Aabb, pull: &Vector3<f64>, c: &Clearance) -> bool {
+    let n: Vec<usize> = (0..3)
+        .map(|i| {
+            ((slab.max[i] - slab.min[i]) / SWEEP_SPACING_MM)
+                .ceil()
+                .max(1.0) as usize
+        })
+        .collect();
+    let at = |i: usize, k: usize| {
+        let (lo, hi) = (slab.min[i] + SWEEP_INSET_MM, slab.max[i] - SWEEP_INSET_MM);
+        lo + (hi - lo) * k as f64 / n[i] as f64
+    };
+    (0..=n[0]).all(|i| {
+        (0..=n[1]).all(|j| {
+            (0..=n[2]).all(|k| {
+                let p = Point3::new(at(0, i), at(1, j), at(2, k));
+                !matches!(run(c.taken, &p, pull), Run::Board(_))
+            })
+        })
+    })
+}
+
+/// The slabs that widen the board behind `step`'s side faces to a cutter
+/// (see the module docs), for the half that owns the step and leaves along
+/// `pull`.
+pub(super) fn widening_slabs(step: &Aabb, c: &Clearance, pull: &Vector3<f64>) -> Vec<Aabb> {
+    let mut out = Vec::new();
+    for face in SIDE_FACES {
+        let opposite = BoxFace {
+            side: -face.side,
+            ..face
+        };
+        let far_face = face_at(step, opposite);
+        let mut from = *step;
+        for _ in 0..MAX_MOVES {
+            let Some(s) = slab(&from, face, far_face, c).filter(|s| sweeps_clear(s, pull, c))
+            else {
+                break;
+            };
+            out.push(s);
+            from = s;
+        }
+    }
+    out
+}
