@@ -1,24 +1,25 @@
-//! Slivers of board beside a step of the parting surface.
+//! Slivers of board: where a box region of the molds stage has a side
+//! face that passes closer to a solid taken out of the board (the cavity,
+//! a core, an opening, in stage 2 an insert or the cross) than the mold
+//! cutter, the board left between the two is a fin the cutter cannot leave
+//! and the board would not survive. One rule for every such box: the face
+//! moves by what the thinnest board there lacks of a cutter, out of the
+//! box when the box carries board a piece must form, into it when the box
+//! is only a path. The move is a slab over the span of the face where the
+//! board is thin (full height), made only where the board it moves still
+//! leaves the cast part with the piece that then holds it; a sliver that no
+//! such slab clears is left for the wall check to report.
 //!
-//! Each step is a box: board the top half takes below the parting plane
-//! (a cut open to the top, the space over a low bracket) or the bottom
-//! half takes above it (the space under a hanging feature). Where a side
-//! face of such a box passes closer to a solid taken out of the board (the
-//! cavity, a core, an opening, in stage 2 an insert or a side piece) than
-//! the mold cutter, the board the step leaves its half between the two is
-//! a fin the cutter cannot leave and the board would not survive (a core
-//! pin 0.36 mm inside a bracket's step; a bracket pad's end 0.5 mm inside
-//! its step).
-//!
-//! The rule, the same for every step: the face moves out by what the
-//! thinnest board behind it lacks of a cutter, so the half gets a wall the
-//! cutter can leave and the other half a step face it can mill. It never
-//! moves in: that would hand the step's own board, which it exists to
-//! carry, to the other half. The move is a slab added to the step over the
-//! span of the face where the board is thin (full height), and it is only
-//! made where the board it adds still leaves the cast part along the
-//! half's pull (a slab under a lug's bar would lock the half); a sliver
-//! that no such slab clears is left for the wall check to report.
+//! - A step of the parting surface (board the top half takes below the
+//!   plane, or the bottom half above it) widens out of its face
+//!   ([`widening_slabs`]): the half gets a wall the cutter can leave, the
+//!   other half a step face it can mill (a core pin 0.36 mm inside a
+//!   bracket's step; a bracket pad's end 0.5 mm inside its step). It never
+//!   moves in: that would hand the step's own board to the other half.
+//! - A side piece's run-out, the path it leaves the block along, steps
+//!   back from a solid it passes ([`run_out_slabs`]): the halves get a
+//!   cutter of board there (casing 2's rounded body edge, 0.01 mm past the
+//!   run-out's end).
 //!
 //! The thickness is measured as the wall check measures it: across the
 //! face, along its normal, on a grid of rays over the face.
@@ -251,10 +252,11 @@ fn snapped(x: f64, corners: &[f64]) -> f64 {
 }
 
 /// Whether the board of `slab` (what of it no solid takes) leaves along
-/// `pull` without running into a taken solid, tested from a grid of points
+/// `pull` (of the piece that holds each point) without running into a
+/// taken solid, tested from a grid of points
 /// from face to face (a hair inside, so a slab that overlaps a solid by a
 /// hair is tested there too).
-fn sweeps_clear(slab: &Aabb, pull: &Vector3<f64>, c: &Clearance) -> bool {
+fn sweeps_clear(slab: &Aabb, pull: impl Fn(&Point3<f64>) -> Vector3<f64>, c: &Clearance) -> bool {
     let n: Vec<usize> = (0..3)
         .map(|i| {
             ((slab.max[i] - slab.min[i]) / SWEEP_SPACING_MM)
@@ -270,7 +272,7 @@ fn sweeps_clear(slab: &Aabb, pull: &Vector3<f64>, c: &Clearance) -> bool {
         (0..=n[1]).all(|j| {
             (0..=n[2]).all(|k| {
                 let p = Point3::new(at(0, i), at(1, j), at(2, k));
-                !matches!(run(c.taken, &p, pull), Run::Board(_))
+                !matches!(run(c.taken, &p, &pull(&p)), Run::Board(_))
             })
         })
     })
@@ -289,7 +291,7 @@ pub(super) fn widening_slabs(step: &Aabb, c: &Clearance, pull: &Vector3<f64>) ->
         let far_face = face_at(step, opposite);
         let mut from = *step;
         for _ in 0..MAX_MOVES {
-            let Some(s) = slab(&from, face, far_face, c).filter(|s| sweeps_clear(s, pull, c))
+            let Some(s) = slab(&from, face, far_face, c).filter(|s| sweeps_clear(s, |_| *pull, c))
             else {
                 break;
             };
@@ -298,4 +300,82 @@ pub(super) fn widening_slabs(step: &Aabb, c: &Clearance, pull: &Vector3<f64>) ->
         }
     }
     out
+}
+
+/// The slabs a side piece's run-out gives up to the halves: where a face
+/// of `run_out` (across the pull, `faces`) passes a solid beyond it closer
+/// than a cutter, the run-out steps back by what the board there lacks of
+/// a cutter, over the span where it is thin and a cutter more each side
+/// (a rounded edge's board is measured across its facets, aslant). The
+/// run-out is only the path the piece leaves the block along, not board it
+/// must form, so the halves may hold that board instead, where the half
+/// that holds a point of it (`half_pull`: that half's pull) leaves the
+/// cast part with it.
+pub(super) fn run_out_slabs(
+    run_out: &Aabb,
+    faces: &[BoxFace],
+    c: &Clearance,
+    half_pull: &dyn Fn(&Point3<f64>) -> Vector3<f64>,
+) -> Vec<Aabb> {
+    let mut out = Vec::new();
+    for &face in faces {
+        // Each step back can bring the next solid within a cutter of the
+        // new face; the face's slabs are kept only if all of them leave.
+        let (mut from, mut slabs) = (*run_out, Vec::new());
+        let cleared = (0..MAX_MOVES).try_for_each(|_| {
+            let Some(s) = step_back(&from, face, c) else {
+                return Err(true);
+            };
+            if !sweeps_clear(&s, half_pull, c) {
+                return Err(false);
+            }
+            let a = face.axis;
+            let o = 1 - a;
+            (from.min[o], from.max[o]) = (s.min[o], s.max[o]);
+            if face.side > 0.0 {
+                from.max[a] = s.min[a];
+            } else {
+                from.min[a] = s.max[a];
+            }
+            slabs.push(s);
+            Ok(())
+        });
+        if cleared == Err(true) {
+            out.extend(slabs);
+        }
+    }
+    out
+}
+
+/// The slab a run-out gives up behind `face` of `from` so the board
+/// beyond is a cutter thick, or `None` when it already is.
+fn step_back(from: &Aabb, face: BoxFace, c: &Clearance) -> Option<Aabb> {
+    let (a, o) = (face.axis, 1 - face.axis);
+    let mut outward = Vector3::zeros();
+    outward[a] = face.side;
+    let board = |p: &Point3<f64>| match run(c.taken, p, &outward) {
+        Run::Board(s) if s < c.cutter_mm => Some(s),
+        _ => None,
+    };
+    let thin: Vec<(Point3<f64>, f64)> = face_points(from, face, c.block)
+        .into_iter()
+        .filter_map(|p| board(&p).filter(|&s| s > FLUSH_MM).map(|s| (p, s)))
+        .collect();
+    let thinnest = thin.iter().map(|t| t.1).fold(f64::INFINITY, f64::min);
+    if !thinnest.is_finite() {
+        return None;
+    }
+    let edges = (from.min[o], from.max[o]);
+    let (lo, hi) = thin_span(&thin, o, edges, |p| board(p).is_some());
+    let mut s = *from;
+    s.min[o] = (lo - c.cutter_mm).max(edges.0);
+    s.max[o] = (hi + c.cutter_mm).min(edges.1);
+    let at = face_at(from, face);
+    let (to, past) = (
+        at - face.side * (WIDEN_MARGIN_MM + c.cutter_mm - thinnest),
+        at + face.side * OVERLAP_MM,
+    );
+    s.min[a] = to.min(past);
+    s.max[a] = to.max(past);
+    Some(s)
 }

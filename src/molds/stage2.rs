@@ -23,14 +23,16 @@
 //! shrink away from their bores, which only frees the joint).
 
 use super::parting::{halves, PartingRegions};
+use super::slivers::{run_out_slabs, BoxFace, Clearance, SIDE_FACES};
 use super::solids::{block, grown, OVERSHOOT_MM};
 use super::stage1::openings;
 use super::{Mold, MoldError, MoldPiece, MoldStage, PieceKind};
+use crate::checks::raycast::TriangleSoup;
 use crate::geometry::{
     cylinder_between, difference, intersection, union_all, Aabb, GeometryError, Mesh,
 };
 use crate::parts::{ModuleParts, PartKind, PinBore, SlidePlan};
-use nalgebra::Point3;
+use nalgebra::{Point3, Vector3};
 
 /// What the overmold is built from.
 pub struct Stage2Input<'a> {
@@ -109,18 +111,12 @@ pub fn stage2_mold(input: &Stage2Input) -> Result<Mold, MoldError> {
         taken_solids.push(bore_plug(b).map_err(geo)?);
     }
     let taken = union_all(&taken_solids).map_err(geo)?;
-    let slides = plan
-        .slides
-        .iter()
-        .map(|s| Ok((s, slide_solid(s, &bb)?)))
-        .collect::<Result<Vec<_>, GeometryError>>()
-        .map_err(geo)?;
     // The shims: their gaps less the cross's block and pins (they meet the
     // lugs only at faces).
     let shims = plan
         .shims
         .iter()
-        .map(|s| Ok((s, difference(&slide_solid(s, &bb)?, &cavity)?)))
+        .map(|s| Ok((s, difference(&slide_solid(s, &bb, None)?, &cavity)?)))
         .collect::<Result<Vec<_>, GeometryError>>()
         .map_err(geo)?;
     // The board never fills the gaps: the shims' zone joins what is taken
@@ -128,6 +124,21 @@ pub fn stage2_mold(input: &Stage2Input) -> Result<Mold, MoldError> {
     // lugs left in the board flush and leave zero-thickness films).
     let zone = shim_zone(&plan.shims).map_err(geo)?;
     let board_off = crate::geometry::union(&taken, &zone).map_err(geo)?;
+    // A side piece's run-out that passes an insert (casing 2's rounded body
+    // edge) closer than a cutter would leave the halves a fin there.
+    let soup = TriangleSoup::new(&board_off);
+    let clearance = Clearance {
+        taken: &soup,
+        cutter_mm: cutter,
+        block: &bb,
+    };
+    let half_pull = |p: &Point3<f64>| half_pull(parts, p);
+    let slides = plan
+        .slides
+        .iter()
+        .map(|s| Ok((s, slide_solid(s, &bb, Some((&clearance, &half_pull)))?)))
+        .collect::<Result<Vec<_>, GeometryError>>()
+        .map_err(geo)?;
     let slide_union =
         union_all(&slides.iter().map(|(_, m)| m.clone()).collect::<Vec<_>>()).map_err(geo)?;
     let (top, bottom) =
@@ -302,28 +313,78 @@ fn sleeve(b: &PinBore) -> Result<Mesh, GeometryError> {
 }
 
 /// A side piece's solid: its regions, each run out along the pull to
-/// [`OVERSHOOT_MM`] past the block face; a shim's: its regions as they are.
-fn slide_solid(s: &SlidePlan, bb: &Aabb) -> Result<Mesh, GeometryError> {
+/// [`OVERSHOOT_MM`] past the block face, less what the run-outs give up to
+/// the halves where they pass a solid closer than a cutter
+/// ([`run_out_slabs`] against `clearance`, whose board leaves with the
+/// half that holds it); a shim's: its regions as they are.
+fn slide_solid(
+    s: &SlidePlan,
+    bb: &Aabb,
+    clearance: Option<(&Clearance, &dyn Fn(&Point3<f64>) -> Vector3<f64>)>,
+) -> Result<Mesh, GeometryError> {
     if !s.runs_out {
         return union_all(&s.regions.iter().map(block).collect::<Result<Vec<_>, _>>()?);
     }
     let a = (0..3)
         .max_by(|&i, &j| s.pull[i].abs().total_cmp(&s.pull[j].abs()))
         .unwrap_or(1);
-    let boxes = s
-        .regions
-        .iter()
-        .map(|r| {
-            let mut r = *r;
-            if s.pull[a] > 0.0 {
-                r.max[a] = bb.max[a] + OVERSHOOT_MM;
-            } else {
-                r.min[a] = bb.min[a] - OVERSHOOT_MM;
+    let across: Vec<BoxFace> = SIDE_FACES.into_iter().filter(|f| f.axis != a).collect();
+    let mut given_up = Vec::new();
+    let mut boxes = Vec::new();
+    for r in &s.regions {
+        let (mut full, mut run_out) = (*r, *r);
+        if s.pull[a] > 0.0 {
+            full.max[a] = bb.max[a] + OVERSHOOT_MM;
+            (run_out.min[a], run_out.max[a]) = (r.max[a], bb.max[a]);
+        } else {
+            full.min[a] = bb.min[a] - OVERSHOOT_MM;
+            (run_out.min[a], run_out.max[a]) = (bb.min[a], r.min[a]);
+        }
+        if let Some((c, half_pull)) = clearance {
+            given_up.extend(run_out_slabs(&run_out, &across, c, half_pull));
+        }
+        boxes.push(block(&full)?);
+    }
+    let solid = union_all(&boxes)?;
+    if given_up.is_empty() {
+        return Ok(solid);
+    }
+    let cuts = given_up
+        .into_iter()
+        .map(|mut g| {
+            // What reaches the block face runs past the run-out's end.
+            if g.max[a] >= bb.max[a] {
+                g.max[a] = bb.max[a] + 2.0 * OVERSHOOT_MM;
             }
-            block(&r)
+            if g.min[a] <= bb.min[a] {
+                g.min[a] = bb.min[a] - 2.0 * OVERSHOOT_MM;
+            }
+            block(&g)
         })
         .collect::<Result<Vec<_>, _>>()?;
-    union_all(&boxes)
+    difference(&solid, &union_all(&cuts)?)
+}
+
+/// The pull of the half that holds the board at `p`: the top above the
+/// cross's parting plane but under a hanging feature of either casing,
+/// the bottom below it but in a cut open to the top (as [`halves_of`]
+/// steps the surface).
+fn half_pull(parts: &ModuleParts, p: &Point3<f64>) -> Vector3<f64> {
+    let plane = parts.cross.parting.plane_mm;
+    let within = |b: &Aabb| (0..3).all(|i| p[i] >= b.min[i] && p[i] <= b.max[i]);
+    let up = if p.z > plane {
+        !parts
+            .casting
+            .iter()
+            .any(|c| c.under_hangs.iter().any(within))
+    } else {
+        parts.casting.iter().any(|c| c.open_cuts.iter().any(within))
+    };
+    if up {
+        Vector3::z()
+    } else {
+        -Vector3::z()
+    }
 }
 
 /// Top and bottom: the block either side of the cross's parting plane,
