@@ -284,3 +284,40 @@ fn every_piece_demolds_along_its_pull() {
         }
     }
 }
+
+/// Where a step of the parting surface passes a core pin or a bracket
+/// pad's end closer than the cutter (casing 1's top half: the pitch pin
+/// 0.36 mm inside the yaw bracket's step, the pad's end 0.5 mm inside its
+/// own), and where a side piece's run-out passes casing 2's rounded body
+/// edge (the overmold's top: 0.008 mm), the half keeps a wall the cutter
+/// can leave: its thinnest wall across the mill's axis is at least the
+/// cutter's diameter, and the piece still demolds.
+#[test]
+fn steps_and_run_outs_leave_the_halves_walls_a_cutter_thick() {
+    let design = resolve(
+        &DesignInput {
+            servo: Some("hs55".into()),
+            ..Default::default()
+        },
+        &load_builtin().unwrap(),
+    )
+    .unwrap();
+    let (set, _) = molds_for("hs55");
+    for piece in ["stage1_casing_1_top", "stage2_top"] {
+        let row = |kind: &str| {
+            set.checks
+                .iter()
+                .find(|c| c.name == format!("mold_{kind}_{piece}"))
+                .unwrap_or_else(|| panic!("no mold_{kind}_{piece} row"))
+        };
+        let wall = row("wall");
+        assert!(
+            wall.pass && wall.value >= design.cutter_diameter_mm,
+            "{piece}: thinnest wall {} mm, cutter {} mm ({})",
+            wall.value,
+            design.cutter_diameter_mm,
+            wall.detail
+        );
+        assert!(row("demold").pass, "{piece}: {}", row("demold").detail);
+    }
+}

@@ -379,3 +379,86 @@ fn step_back(from: &Aabb, face: BoxFace, c: &Clearance) -> Option<Aabb> {
     s.max[a] = to.max(past);
     Some(s)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::{cuboid, cylinder_between, union, Axis};
+
+    const CUTTER: f64 = 3.175;
+
+    fn aabb(min: [f64; 3], max: [f64; 3]) -> Aabb {
+        Aabb {
+            min: Point3::from(min),
+            max: Point3::from(max),
+        }
+    }
+
+    /// A pin along y 0.35 mm inside a step's +x face.
+    fn pin() -> crate::geometry::Mesh {
+        cylinder_between(Axis::Y, Point3::origin(), 1.65, -10.0, 10.0).unwrap()
+    }
+
+    #[test]
+    fn a_step_face_near_a_pin_widens_the_board_to_a_cutter() {
+        let taken = TriangleSoup::new(&pin());
+        let block = aabb([-20.0; 3], [20.0; 3]);
+        let c = Clearance {
+            taken: &taken,
+            cutter_mm: CUTTER,
+            block: &block,
+        };
+        let step = aabb([-5.0, -5.0, -3.0], [2.0, 5.0, 0.0]);
+        let slabs = widening_slabs(&step, &c, &Vector3::z());
+        let reach = slabs.iter().map(|s| s.max.x).fold(step.max.x, f64::max);
+        // The faceted pin's furthest point beside the step.
+        let pin_x = pin()
+            .vertices
+            .iter()
+            .filter(|v| v.z <= step.max.z && v.z >= step.min.z)
+            .map(|v| v.x)
+            .fold(f64::NEG_INFINITY, f64::max);
+        assert!(
+            reach - pin_x >= CUTTER,
+            "the step reaches {reach} mm, the pin {pin_x} mm"
+        );
+        // The other faces are more than a cutter from the pin: untouched.
+        assert!(slabs
+            .iter()
+            .all(|s| s.min.x >= step.max.x - OVERLAP_MM - 1e-9));
+    }
+
+    #[test]
+    fn a_slab_the_half_could_not_pull_out_is_not_made() {
+        // A ledge of the part over where the slab would go: board there
+        // would lock the top half.
+        let ledge = cuboid(Point3::new(2.5, -5.0, 1.0), Point3::new(8.0, 5.0, 2.0)).unwrap();
+        let taken = TriangleSoup::new(&union(&pin(), &ledge).unwrap());
+        let block = aabb([-20.0; 3], [20.0; 3]);
+        let c = Clearance {
+            taken: &taken,
+            cutter_mm: CUTTER,
+            block: &block,
+        };
+        let step = aabb([-5.0, -5.0, -3.0], [2.0, 5.0, 0.0]);
+        assert!(widening_slabs(&step, &c, &Vector3::z()).is_empty());
+    }
+
+    #[test]
+    fn a_run_out_steps_back_from_a_solid_it_passes() {
+        // A body 0.01 mm beyond a run-out's +x face.
+        let body = cuboid(Point3::new(10.01, -5.0, -5.0), Point3::new(15.0, 5.0, 5.0)).unwrap();
+        let taken = TriangleSoup::new(&body);
+        let block = aabb([-20.0; 3], [20.0; 3]);
+        let c = Clearance {
+            taken: &taken,
+            cutter_mm: CUTTER,
+            block: &block,
+        };
+        let run_out = aabb([0.0, -8.0, -4.0], [10.0, 8.0, 4.0]);
+        let faces = [BoxFace { axis: 0, side: 1.0 }];
+        let slabs = run_out_slabs(&run_out, &faces, &c, &|_| Vector3::z());
+        let back = slabs.iter().map(|s| s.min.x).fold(run_out.max.x, f64::min);
+        assert!(10.01 - back >= CUTTER, "the run-out ends {back} mm");
+    }
+}
