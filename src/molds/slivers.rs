@@ -77,6 +77,10 @@ pub(super) const SIDE_FACES: [BoxFace; 4] = [
     BoxFace { axis: 1, side: 1.0 },
 ];
 
+/// The pull of the half that holds the board at a point (the parting
+/// surface decides which).
+pub(super) type HalfPull<'a> = &'a dyn Fn(&Point3<f64>) -> Vector3<f64>;
+
 /// What a step's faces are cleared against.
 pub(super) struct Clearance<'a> {
     /// The solids taken out of the board.
@@ -315,7 +319,7 @@ pub(super) fn run_out_slabs(
     run_out: &Aabb,
     faces: &[BoxFace],
     c: &Clearance,
-    half_pull: &dyn Fn(&Point3<f64>) -> Vector3<f64>,
+    half_pull: HalfPull,
 ) -> Vec<Aabb> {
     let mut out = Vec::new();
     for &face in faces {

@@ -23,7 +23,7 @@
 //! shrink away from their bores, which only frees the joint).
 
 use super::parting::{halves, PartingRegions};
-use super::slivers::{run_out_slabs, BoxFace, Clearance, SIDE_FACES};
+use super::slivers::{run_out_slabs, BoxFace, Clearance, HalfPull, SIDE_FACES};
 use super::solids::{block, grown, OVERSHOOT_MM};
 use super::stage1::openings;
 use super::{Mold, MoldError, MoldPiece, MoldStage, PieceKind};
@@ -320,7 +320,7 @@ fn sleeve(b: &PinBore) -> Result<Mesh, GeometryError> {
 fn slide_solid(
     s: &SlidePlan,
     bb: &Aabb,
-    clearance: Option<(&Clearance, &dyn Fn(&Point3<f64>) -> Vector3<f64>)>,
+    clearance: Option<(&Clearance, HalfPull)>,
 ) -> Result<Mesh, GeometryError> {
     if !s.runs_out {
         return union_all(&s.regions.iter().map(block).collect::<Result<Vec<_>, _>>()?);
