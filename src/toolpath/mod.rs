@@ -147,6 +147,12 @@ pub fn numbered_cutters(cat: &Catalog) -> Vec<(u32, &crate::catalog::Cutter)> {
         .collect()
 }
 
+/// The stock's face towards the spindle, mm²: what a piece's passes and
+/// simulation scale with.
+fn face_area_mm2(p: &PieceToMachine) -> f64 {
+    (p.stock_max[0] - p.stock_min[0]) * (p.stock_max[1] - p.stock_min[1])
+}
+
 /// Plans every piece.
 pub fn plan_pieces(
     pieces: &[PieceToMachine],
@@ -155,18 +161,38 @@ pub fn plan_pieces(
 ) -> Result<ToolpathSet, ToolpathError> {
     use rayon::prelude::*;
     let cutters = numbered_cutters(cat);
-    // Each piece on its own core (the pieces share nothing); results in
-    // the pieces' order, so the set is the same on any core count.
-    let out = pieces
-        .par_iter()
-        .map(|p| {
-            let m = cat
-                .machining
-                .values()
-                .find(|m| m.material == p.material)
-                .ok_or_else(|| ToolpathError::NoMachiningTable(p.material.clone()))?;
-            plan_piece(p, &cutters, m, opts)
+    // Each piece on its own core (the pieces share nothing), the largest
+    // stock faces first: the cores take the next piece as they free up, so
+    // the last to start are the quick ones and none waits long on a big
+    // one (longest-first scheduling). Results in the pieces' order, so the
+    // set is the same on any core count.
+    let mut order: Vec<usize> = (0..pieces.len()).collect();
+    order.sort_by(|&a, &b| face_area_mm2(&pieces[b]).total_cmp(&face_area_mm2(&pieces[a])));
+    let next = std::sync::atomic::AtomicUsize::new(0);
+    let take = || {
+        let k = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        order.get(k).copied()
+    };
+    let mut planned: Vec<(usize, Result<PieceToolpaths, ToolpathError>)> = (0
+        ..rayon::current_num_threads().min(pieces.len()))
+        .into_par_iter()
+        .flat_map_iter(|_| {
+            std::iter::from_fn(take).map(|k| {
+                let p = &pieces[k];
+                let planned = cat
+                    .machining
+                    .values()
+                    .find(|m| m.material == p.material)
+                    .ok_or_else(|| ToolpathError::NoMachiningTable(p.material.clone()))
+                    .and_then(|m| plan_piece(p, &cutters, m, opts));
+                (k, planned)
+            })
         })
+        .collect();
+    planned.sort_by_key(|(k, _)| *k);
+    let out = planned
+        .into_iter()
+        .map(|(_, p)| p)
         .collect::<Result<Vec<_>, _>>()?;
     let all: Vec<Tool> = match cat.machining.values().next() {
         Some(m) => cutters
