@@ -107,6 +107,71 @@ fn crossing(
     [safe[0], safe[1], level]
 }
 
+/// Levels crossing one grid edge from which it is taken for a cliff.
+const CLIFF_LEVELS: usize = 3;
+
+/// [`crossing`] by bracketed interpolation: each round estimates the
+/// crossing from the bracket's end heights and evaluates a point just
+/// short of it and one just past (half a [`BISECTION_MM`] apart), which
+/// closes the bracket in one round where the surface is near linear; a
+/// round that does not halve the bracket is followed by a bisection
+/// step, so a kink costs no more than bisection. The point returned is,
+/// like [`crossing`]'s, on the side where the tool clears the level and
+/// within [`BISECTION_MM`] of the crossing.
+fn interpolated_crossing(
+    cl: &ClSurface,
+    (a, za): ([f64; 2], f64),
+    (b, zb): ([f64; 2], f64),
+    level: f64,
+) -> [f64; 3] {
+    let ((mut safe, mut z_safe), (mut over, mut z_over)) = if za <= level {
+        ((a, za), (b, zb))
+    } else {
+        ((b, zb), (a, za))
+    };
+    let at =
+        |p: [f64; 2], q: [f64; 2], t: f64| [p[0] + t * (q[0] - p[0]), p[1] + t * (q[1] - p[1])];
+    let width = |p: [f64; 2], q: [f64; 2]| ((q[0] - p[0]).powi(2) + (q[1] - p[1]).powi(2)).sqrt();
+    let mut bisect = false;
+    loop {
+        let w = width(safe, over);
+        if w <= BISECTION_MM {
+            return [safe[0], safe[1], level];
+        }
+        let t = (level - z_safe) / (z_over - z_safe);
+        let probes: Vec<[f64; 2]> = if bisect || !t.is_finite() {
+            vec![at(safe, over, 0.5)]
+        } else {
+            let h = 0.25 * BISECTION_MM / w;
+            [t - h, t + h]
+                .into_iter()
+                .filter(|&u| u > 0.0 && u < 1.0)
+                .map(|u| at(safe, over, u))
+                .collect()
+        };
+        let probes = if probes.is_empty() {
+            vec![at(safe, over, 0.5)]
+        } else {
+            probes
+        };
+        for m in probes {
+            // Probes run from the safe end: once one lands over the
+            // level, the next lies past the new bracket.
+            if width(safe, m) >= width(safe, over) {
+                break;
+            }
+            let z = cl.z(m[0], m[1]);
+            if z <= level {
+                (safe, z_safe) = (m, z);
+            } else {
+                (over, z_over) = (m, z);
+                break;
+            }
+        }
+        bisect = width(safe, over) > 0.5 * w;
+    }
+}
+
 /// The waterline polylines at levels spaced at most `dz` between the
 /// grid's lowest and highest heights.
 ///
@@ -174,10 +239,19 @@ pub fn waterlines(
         .par_iter()
         .map(|g| {
             let mut memo = Memo::default();
+            // An edge crossed by many levels is a cliff of the surface
+            // (a ball stepping off a wall's top): its levels share one
+            // memoised bisection. One or two levels on a slope converge
+            // faster by interpolation.
+            let cliff = g.len() >= CLIFF_LEVELS;
             g.iter()
                 .map(|&(_, l, k)| {
                     let x = &cells[l].crossings[k];
-                    let p = crossing(cl, x.a, x.b, x.za, levels[l], &mut memo);
+                    let p = if cliff {
+                        crossing(cl, x.a, x.b, x.za, levels[l], &mut memo)
+                    } else {
+                        interpolated_crossing(cl, (x.a, x.za), (x.b, x.zb), levels[l])
+                    };
                     (l, k, p)
                 })
                 .collect()
@@ -216,12 +290,13 @@ pub fn waterlines(
 }
 
 /// One crossing a level needs: on grid edge `edge`, from node `a` (height
-/// `za`) to node `b`; placed by bisection when `exact`.
+/// `za`) to node `b` (height `zb`); placed exactly when `exact`.
 struct Crossing {
     edge: usize,
     a: [f64; 2],
     b: [f64; 2],
     za: f64,
+    zb: f64,
     exact: bool,
 }
 
@@ -403,6 +478,7 @@ fn level_cells(
                     a: corner(e),
                     b: corner((e + 1) % 4),
                     za: c[e],
+                    zb: c[(e + 1) % 4],
                     exact: marked(i, j) || marked(other[e].0, other[e].1),
                 });
             }
@@ -462,4 +538,42 @@ fn chain(segments: &[(usize, usize)], points: &HashMap<usize, [f64; 3]>) -> Vec<
         out.push(line);
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::cuboid;
+    use crate::toolpath::drop_cutter::DropCutter;
+    use crate::toolpath::CutterShape;
+    use nalgebra::Point3;
+
+    /// Beside a 10 mm block whose top is at z = 0, a 1 mm ball's tip runs
+    /// down the arc round the top edge, z = √(1 − (x − 10)²) − 1, and at
+    /// x = 11 drops to the floor at −5: a slope, then a cliff.
+    #[test]
+    fn interpolation_places_a_crossing_as_bisection_does_on_a_slope_and_a_cliff() {
+        let block = cuboid(Point3::new(0.0, 0.0, -5.0), Point3::new(10.0, 10.0, 0.0)).unwrap();
+        let dc = DropCutter::new(&block, CutterShape::Ball, 1.0);
+        let cl = ClSurface {
+            dc: &dc,
+            floor_z: -5.0,
+            offset_z: 0.0,
+            within: None,
+        };
+        let (a, b) = ([10.5, 5.0], [11.5, 5.0]);
+        let (za, zb) = (cl.z(a[0], a[1]), cl.z(b[0], b[1]));
+        for (level, exact_x) in [(-0.5, 10.0 + 0.75f64.sqrt()), (-3.0, 11.0)] {
+            for (from, to) in [((a, za), (b, zb)), ((b, zb), (a, za))] {
+                let p = interpolated_crossing(&cl, from, to, level);
+                let q = crossing(&cl, from.0, to.0, from.1, level, &mut Memo::default());
+                for r in [p, q] {
+                    assert!(cl.z(r[0], r[1]) <= level, "{r:?} above {level}");
+                    assert!(r[0] >= exact_x - 1e-9, "{r:?} short of {exact_x}");
+                    assert!(r[0] - exact_x <= BISECTION_MM, "{r:?} past {exact_x}");
+                    assert_eq!((r[1], r[2]), (5.0, level));
+                }
+            }
+        }
+    }
 }
