@@ -433,7 +433,16 @@ fn drilled_openings(mold: &Mold, piece: &MoldPiece, opts: &MoldOptions) -> Vec<D
 /// the piece has drilled (a sprue through a block taller than the reach is
 /// cut half from each face; a vent narrower than the end mills is drilled).
 fn reach(mold: &Mold, piece: &MoldPiece, cutter_mm: f64, opts: &MoldOptions) -> CheckResult {
-    let drilled = drilled_openings(mold, piece, opts);
+    reach_with(piece, &drilled_openings(mold, piece, opts), cutter_mm, opts)
+}
+
+/// [`reach`] with the openings the piece drills given.
+fn reach_with(
+    piece: &MoldPiece,
+    drilled: &[DrilledOpening],
+    cutter_mm: f64,
+    opts: &MoldOptions,
+) -> CheckResult {
     let views: Vec<SetupView> = piece
         .machining_side
         .iter()
@@ -523,4 +532,68 @@ fn wall(piece: &MoldPiece, up: &Vector3<f64>, cutter_mm: f64) -> CheckResult {
             min, w.at_mm[0], w.at_mm[1], w.at_mm[2], w.thin_area_mm2
         ),
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::{cuboid, cylinder_between, difference, Axis};
+    use crate::molds::MachiningSide;
+
+    /// A 20 × 20 × 60 mm block bored through along z by an 8 mm hole:
+    /// from one face the end mills (38.1 mm reach) stop 22 mm short of the
+    /// far end of the bore.
+    fn bored_block(setups: &[(&str, [f64; 3])]) -> MoldPiece {
+        let block = cuboid(Point3::new(0.0, 0.0, 0.0), Point3::new(20.0, 20.0, 60.0)).unwrap();
+        let bore =
+            cylinder_between(Axis::Z, Point3::new(10.0, 10.0, 0.0), 4.0, -1.0, 61.0).unwrap();
+        let mesh = difference(&block, &bore).unwrap();
+        let side = |(face, up): &(&str, [f64; 3])| MachiningSide {
+            face: face.to_string(),
+            up: *up,
+        };
+        MoldPiece {
+            name: "top".into(),
+            kind: PieceKind::Half,
+            file_stem: "bored_block".into(),
+            mesh,
+            pull_direction: [0.0, 0.0, 1.0],
+            machining_side: setups.first().map(side),
+            further_setups: setups.iter().skip(1).map(side).collect(),
+            setup_faces: Vec::new(),
+            machining_flag: None,
+            bbox_min_mm: [0.0; 3],
+            bbox_max_mm: [20.0, 20.0, 60.0],
+            volume_m3: 0.0,
+        }
+    }
+
+    #[test]
+    fn a_bore_deeper_than_the_reach_is_reached_from_both_faces_and_not_from_one() {
+        let opts = MoldOptions::default();
+        let one = reach_with(&bored_block(&[("+z", [0.0, 0.0, 1.0])]), &[], 3.175, &opts);
+        let both = bored_block(&[("+z", [0.0, 0.0, 1.0]), ("-z", [0.0, 0.0, -1.0])]);
+        let both = reach_with(&both, &[], 3.175, &opts);
+        // From +z alone the bore's wall below the reach is missed: the
+        // bore's cells, about π · 4² = 50 mm².
+        assert!(!one.pass, "{}", one.detail);
+        assert!(one.value > 30.0 && one.value < 60.0, "{}", one.value);
+        // Each face's cutters cut what the other's leave.
+        assert!(both.pass, "{} mm2: {}", both.value, both.detail);
+        assert!(both.detail.contains("cut from another"), "{}", both.detail);
+        // A drill through the whole block credits the one face too.
+        let drill = DrilledOpening {
+            x: 10.0,
+            y: 10.0,
+            radius: 4.0,
+            bottom_z: 0.0,
+        };
+        let drilled = reach_with(
+            &bored_block(&[("+z", [0.0, 0.0, 1.0])]),
+            &[drill],
+            3.175,
+            &opts,
+        );
+        assert!(drilled.pass, "{} mm2: {}", drilled.value, drilled.detail);
+    }
 }
