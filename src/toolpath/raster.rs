@@ -67,7 +67,7 @@ fn refine(cl: &ClSurface, a: [f64; 3], b: [f64; 3], out: &mut Vec<[f64; 3]>) {
 /// Drops points that lie on the chord of their neighbours (within a
 /// tenth of the chord tolerance), keeping the path's shape: from each kept
 /// point (the anchor) the chord runs as far as it passes within the
-/// tolerance of every point it replaces, at most [`MAX_MERGED`] of them.
+/// tolerance of every point it replaces, at most `MAX_MERGED` of them.
 pub fn simplify(pts: &[[f64; 3]]) -> Vec<[f64; 3]> {
     if pts.len() < 3 {
         return pts.to_vec();
