@@ -151,18 +151,26 @@ fn face_points(b: &Aabb, face: BoxFace, block: &Aabb) -> Vec<Point3<f64>> {
     out
 }
 
-/// The slab one move of `face` of `from` adds, or `None` when the face
-/// leaves no sliver: out by what the thinnest board behind it lacks of a
-/// cutter, over the span along the other horizontal axis where the board
-/// is thin and over the face's whole height. `far_face`: the coordinate of
-/// the step's opposite face (its board ends there).
-fn slab(from: &Aabb, face: BoxFace, far_face: f64, c: &Clearance) -> Option<Aabb> {
-    let (a, o) = (face.axis, 1 - face.axis);
-    let mut inward = Vector3::zeros();
-    inward[a] = -face.side;
-    let at = face_at(from, face);
-    let depth = (at - far_face).abs().min(c.cutter_mm);
-    let board = |p: &Point3<f64>| match run(c.taken, p, &inward) {
+/// A face's thin board, measured from its points along `sign` × its axis
+/// (−1: into the box, +1: out of it): the points whose board runs less
+/// than `depth` before a taken solid (more than a flush hair), the
+/// thinnest such run, and the test itself (for where the thin span ends);
+/// `None` when no point is thin.
+#[allow(clippy::type_complexity)]
+fn thin_board<'a>(
+    from: &Aabb,
+    face: BoxFace,
+    sign: f64,
+    depth: f64,
+    c: &'a Clearance,
+) -> Option<(
+    Vec<(Point3<f64>, f64)>,
+    f64,
+    impl Fn(&Point3<f64>) -> Option<f64> + 'a,
+)> {
+    let mut dir = Vector3::zeros();
+    dir[face.axis] = sign;
+    let board = move |p: &Point3<f64>| match run(c.taken, p, &dir) {
         Run::Board(s) if s < depth => Some(s),
         _ => None,
     };
@@ -171,9 +179,19 @@ fn slab(from: &Aabb, face: BoxFace, far_face: f64, c: &Clearance) -> Option<Aabb
         .filter_map(|p| board(&p).filter(|&s| s > FLUSH_MM).map(|s| (p, s)))
         .collect();
     let thinnest = thin.iter().map(|t| t.1).fold(f64::INFINITY, f64::min);
-    if !thinnest.is_finite() {
-        return None;
-    }
+    thinnest.is_finite().then_some((thin, thinnest, board))
+}
+
+/// The slab one move of `face` of `from` adds, or `None` when the face
+/// leaves no sliver: out by what the thinnest board behind it lacks of a
+/// cutter, over the span along the other horizontal axis where the board
+/// is thin and over the face's whole height. `far_face`: the coordinate of
+/// the step's opposite face (its board ends there).
+fn slab(from: &Aabb, face: BoxFace, far_face: f64, c: &Clearance) -> Option<Aabb> {
+    let (a, o) = (face.axis, 1 - face.axis);
+    let at = face_at(from, face);
+    let depth = (at - far_face).abs().min(c.cutter_mm);
+    let (thin, thinnest, board) = thin_board(from, face, -face.side, depth, c)?;
     // The slab's ends: where any board at all is left within a cutter (a
     // sliver tapers to nothing at a tangent).
     let (lo, hi) = thin_span(&thin, o, (from.min[o], from.max[o]), |p| board(p).is_some());
@@ -355,20 +373,7 @@ pub(super) fn run_out_slabs(
 /// beyond is a cutter thick, or `None` when it already is.
 fn step_back(from: &Aabb, face: BoxFace, c: &Clearance) -> Option<Aabb> {
     let (a, o) = (face.axis, 1 - face.axis);
-    let mut outward = Vector3::zeros();
-    outward[a] = face.side;
-    let board = |p: &Point3<f64>| match run(c.taken, p, &outward) {
-        Run::Board(s) if s < c.cutter_mm => Some(s),
-        _ => None,
-    };
-    let thin: Vec<(Point3<f64>, f64)> = face_points(from, face, c.block)
-        .into_iter()
-        .filter_map(|p| board(&p).filter(|&s| s > FLUSH_MM).map(|s| (p, s)))
-        .collect();
-    let thinnest = thin.iter().map(|t| t.1).fold(f64::INFINITY, f64::min);
-    if !thinnest.is_finite() {
-        return None;
-    }
+    let (thin, thinnest, board) = thin_board(from, face, face.side, c.cutter_mm, c)?;
     let edges = (from.min[o], from.max[o]);
     let (lo, hi) = thin_span(&thin, o, edges, |p| board(p).is_some());
     let mut s = *from;
