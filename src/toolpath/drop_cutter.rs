@@ -204,13 +204,10 @@ impl DropCutter {
             if x + r < t.lo[0] || x - r > t.hi[0] || y + r < t.lo[1] || y - r > t.hi[1] {
                 continue;
             }
-            let z = match self.shape {
-                CutterShape::Flat | CutterShape::Drill => flat_contact(t, x, y, r),
-                CutterShape::Ball => ball_contact(t, x, y, r),
+            best = match self.shape {
+                CutterShape::Flat | CutterShape::Drill => best.max(flat_contact(t, x, y, r)),
+                CutterShape::Ball => ball_contact(t, x, y, r, best),
             };
-            if z > best {
-                best = z;
-            }
         }
         match self.shape {
             CutterShape::Flat | CutterShape::Drill => best.is_finite().then_some(best),
@@ -281,14 +278,19 @@ fn flat_contact(t: &Tri, x: f64, y: f64, r: f64) -> f64 {
     best
 }
 
-/// Highest ball-centre height touching the triangle, ball radius r at (x, y).
-fn ball_contact(t: &Tri, x: f64, y: f64, r: f64) -> f64 {
-    let mut best = f64::NEG_INFINITY;
+/// Highest ball-centre height touching the triangle, ball radius r at (x, y),
+/// or `best` when none is higher. The plane's tangency comes first, and an
+/// edge's or a corner's root is taken only when its bound (the ball's
+/// radius in place of the root, which is never more) is above the best so
+/// far: the answer is the same maximum, fewer roots are taken.
+fn ball_contact(t: &Tri, x: f64, y: f64, r: f64, mut best: f64) -> f64 {
     let r2 = r * r;
-    for v in &t.p {
-        let d2 = (v[0] - x).powi(2) + (v[1] - y).powi(2);
-        if d2 <= r2 {
-            best = best.max(v[2] + (r2 - d2).sqrt());
+    let [nx, ny, nz] = t.n;
+    if nz > 1e-12 {
+        // Tangent to the plane: contact at centre − r n.
+        let (px, py) = (x - r * nx, y - r * ny);
+        if inside_xy(t, px, py) {
+            best = best.max((t.w - nx * px - ny * py) / nz + r * nz);
         }
     }
     for (e, &Edge { l, ex, ey, m, k }) in t.edges.iter().enumerate() {
@@ -305,18 +307,23 @@ fn ball_contact(t: &Tri, x: f64, y: f64, r: f64) -> f64 {
         // In the vertical plane of the edge the ball is a circle of radius
         // rc around (s0, zc); the edge is z = a.z + m s. Tangency: contact at
         // s = s0 + rc m / √(1 + m²), centre at a.z + m s0 + rc √(1 + m²).
+        let base = a[2] + m * s0;
+        if base + r * k <= best {
+            continue;
+        }
         let rc = (r2 - d * d).sqrt();
         let sc = s0 + rc * m / k;
         if (0.0..=l).contains(&sc) {
-            best = best.max(a[2] + m * s0 + rc * k);
+            best = best.max(base + rc * k);
         }
     }
-    let [nx, ny, nz] = t.n;
-    if nz > 1e-12 {
-        // Tangent to the plane: contact at centre − r n.
-        let (px, py) = (x - r * nx, y - r * ny);
-        if inside_xy(t, px, py) {
-            best = best.max((t.w - nx * px - ny * py) / nz + r * nz);
+    for v in &t.p {
+        if v[2] + r <= best {
+            continue;
+        }
+        let d2 = (v[0] - x).powi(2) + (v[1] - y).powi(2);
+        if d2 <= r2 {
+            best = best.max(v[2] + (r2 - d2).sqrt());
         }
     }
     best

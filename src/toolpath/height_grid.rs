@@ -87,8 +87,46 @@ impl HeightGrid {
         } else {
             (self.y0, self.ny)
         };
-        let lo = ((a - o) / self.cell_mm).ceil().max(0.0);
-        let hi = ((b - o) / self.cell_mm).floor().min(n as f64 - 1.0);
+        // ⌈lo⌉ and ⌊hi⌋ by truncation of values clamped to [0, n] (the
+        // baseline x86-64 target calls libm for `ceil` and `floor`, and this
+        // runs once per row of every simulated move). A NaN clamps as
+        // `max`/`min` take it: lo to 0, hi to n − 1.
+        let lo = ((a - o) / self.cell_mm).max(0.0).min(n as f64);
+        let hi = ((b - o) / self.cell_mm).min(n as f64 - 1.0);
+        if hi < 0.0 {
+            return None;
+        }
+        let lo_i = lo as i64;
+        let lo_i = if (lo_i as f64) < lo { lo_i + 1 } else { lo_i };
+        let hi_i = hi as i64;
+        (lo_i <= hi_i).then_some((lo_i as usize, hi_i as usize))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The span by `ceil` and `floor`, as it was written before truncation.
+    fn span_by_rounding(g: &HeightGrid, a: f64, b: f64) -> Option<(usize, usize)> {
+        let lo = ((a - g.x0) / g.cell_mm).ceil().max(0.0);
+        let hi = ((b - g.x0) / g.cell_mm).floor().min(g.nx as f64 - 1.0);
         (lo <= hi).then_some((lo as usize, hi as usize))
+    }
+
+    #[test]
+    fn a_span_by_truncation_is_the_span_by_rounding() {
+        let g = HeightGrid::level([0.0, 0.0], [10.0, 3.0], 0.1, 0.0);
+        let mut probes = vec![f64::NAN, f64::INFINITY, f64::NEG_INFINITY, 1e300, -1e300];
+        // Cell centres exactly, a hair either side, and points between.
+        for k in -30..=130 {
+            let c = g.x0 + k as f64 * g.cell_mm;
+            probes.extend([c, c - 1e-12, c + 1e-12, c + 0.5 * g.cell_mm, -0.0]);
+        }
+        for &a in &probes {
+            for &b in &probes {
+                assert_eq!(g.span(0, a, b), span_by_rounding(&g, a, b), "[{a}, {b}]");
+            }
+        }
     }
 }

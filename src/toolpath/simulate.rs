@@ -142,16 +142,20 @@ pub fn cut(stock: &mut HeightGrid, tool: &Tool, segments: &[Segment], log: &mut 
 /// Cuts the rows from `j_first` held in `rows`; returns how deep each
 /// rapid went into them.
 ///
-/// Two cullings keep this from evaluating every cell of every move's box,
-/// neither changing a result: each row visits only the x interval of the
-/// move's swept disc (the capsule round its (x, y) line), and skips the
-/// cells already at or below the lowest the cutter could reach in that
-/// row (its lowest tip height plus its profile at the row's distance from
-/// the move), which the move cannot lower (a run of cells whose highest is
-/// at or below that is skipped whole); a ball's cell is then held to
-/// the same bound at the cell's own (x, y) distance from the move (a
-/// short move's end discs are most of its capsule, where that distance is
-/// far above the row's).
+/// Three cullings keep this from evaluating every cell of every move's box,
+/// none changing a result:
+/// - each row visits only the x interval of the move's swept disc (the
+///   capsule round its (x, y) line), and skips the cells already at or
+///   below the lowest the cutter could reach in that row (its lowest tip
+///   height plus its profile at the row's distance from the move), which
+///   the move cannot lower; a run of cells whose highest is at or below
+///   that is skipped whole ([`Tops`]);
+/// - a slab of [`TILE_ROWS`] rows is skipped whole when the highest of each
+///   run in it is at or below the slab's lowest bound (most moves lower
+///   nothing: the cell's top is what an earlier pass left);
+/// - a ball's cell is then held to the same bound at the cell's own (x, y)
+///   distance from the move (a short move's end discs are most of its
+///   capsule, where that distance is far above the row's).
 fn cut_band(
     g: &HeightGrid,
     j_first: usize,
@@ -162,16 +166,7 @@ fn cut_band(
     let r = tool.radius_mm;
     let nx = g.nx;
     let j_last = j_first + rows.len() / nx - 1;
-    // The highest cell of each run of BLOCK cells of a row, kept exact as
-    // cells are lowered: a run at or below a row's bound is skipped whole.
-    let blocks = nx.div_ceil(BLOCK);
-    let mut top: Vec<f64> = rows
-        .chunks(nx)
-        .flat_map(|row| {
-            row.chunks(BLOCK)
-                .map(|b| b.iter().copied().fold(f64::NEG_INFINITY, f64::max))
-        })
-        .collect();
+    let mut tops = Tops::new(rows, nx);
     let mut worst = vec![0.0f64; segments.len()];
     for (k, s) in segments.iter().enumerate() {
         let (ya, yb) = (s.from[1].min(s.to[1]), s.from[1].max(s.to[1]));
@@ -184,48 +179,71 @@ fn cut_band(
         }
         let z_low = s.from[2].min(s.to[2]);
         let capsule = Capsule::new(s, r);
-        for j in j0..=j1 {
-            let cy = g.y0 + j as f64 * g.cell_mm;
-            let Some((xa, xb)) = capsule.row(cy) else {
+        let row_y = |j: usize| g.y0 + j as f64 * g.cell_mm;
+        // The cutter's lowest surface at distance dy (≥ 0) off the move's
+        // y extent, less a margin for the rounding of the exact evaluation.
+        let floor_at = |dy: f64| z_low + tool.profile_mm(dy.min(r)) - ROW_PAD_MM;
+        let off = |cy: f64| (ya - cy).max(cy - yb).max(0.0);
+        for slab in (j0 - j_first) / TILE_ROWS..=(j1 - j_first) / TILE_ROWS {
+            let ja = j0.max(j_first + slab * TILE_ROWS);
+            let jb = j1.min(j_first + slab * TILE_ROWS + TILE_ROWS - 1);
+            let (y_lo, y_hi) = (row_y(ja), row_y(jb));
+            let Some((xa, xb)) = capsule.slab(y_lo, y_hi) else {
                 continue;
             };
-            let Some((i0, i1)) = g.span(0, xa - ROW_PAD_MM, xb + ROW_PAD_MM) else {
+            let Some((i0, i1)) = g.span(0, xa - 2.0 * ROW_PAD_MM, xb + 2.0 * ROW_PAD_MM) else {
                 continue;
             };
-            let dy = (ya - cy).max(cy - yb).max(0.0).min(r);
-            // Lowest the cutter's surface can be in this row, less a margin
-            // for the rounding of the exact evaluation.
-            let floor = z_low + tool.profile_mm(dy) - ROW_PAD_MM;
-            let row = (j - j_first) * nx;
-            let row_top = &mut top[(j - j_first) * blocks..(j - j_first + 1) * blocks];
-            for b in i0 / BLOCK..=i1 / BLOCK {
-                if row_top[b] <= floor {
+            // The rows' least distance off the move bounds every row's floor.
+            let dy_least = if y_hi < ya {
+                ya - y_hi
+            } else if y_lo > yb {
+                y_lo - yb
+            } else {
+                0.0
+            };
+            if tops.slab_at_or_below(slab, i0 / BLOCK, i1 / BLOCK, floor_at(dy_least)) {
+                continue;
+            }
+            for j in ja..=jb {
+                let cy = row_y(j);
+                let Some((xa, xb)) = capsule.row(cy) else {
                     continue;
-                }
-                let mut lowered = false;
-                for i in i0.max(b * BLOCK)..=i1.min(b * BLOCK + BLOCK - 1) {
-                    let h = &mut rows[row + i];
-                    if *h <= floor {
+                };
+                let Some((i0, i1)) = g.span(0, xa - ROW_PAD_MM, xb + ROW_PAD_MM) else {
+                    continue;
+                };
+                let floor = floor_at(off(cy));
+                let local = j - j_first;
+                let row = local * nx;
+                for b in i0 / BLOCK..=i1 / BLOCK {
+                    if tops.run(local, b) <= floor {
                         continue;
                     }
-                    let cx = g.x0 + i as f64 * g.cell_mm;
-                    if tool.shape == CutterShape::Ball
-                        && *h <= z_low + tool.profile_mm(nearest(s, cx, cy)) - ROW_PAD_MM
-                    {
-                        continue; // the same bound at the cell's own distance
-                    }
-                    if let Some(z) = lowest_over(tool.shape, r, s, cx, cy) {
-                        if s.rapid {
-                            worst[k] = worst[k].max(*h - z);
-                        } else if z < *h {
-                            *h = z;
-                            lowered = true;
+                    let mut lowered = false;
+                    for i in i0.max(b * BLOCK)..=i1.min(b * BLOCK + BLOCK - 1) {
+                        let h = &mut rows[row + i];
+                        if *h <= floor {
+                            continue;
+                        }
+                        let cx = g.x0 + i as f64 * g.cell_mm;
+                        if tool.shape == CutterShape::Ball
+                            && ball_cannot_reach(r, *h - z_low + ROW_PAD_MM, s, cx, cy)
+                        {
+                            continue; // the same bound at the cell's own distance
+                        }
+                        if let Some(z) = lowest_over(tool.shape, r, s, cx, cy) {
+                            if s.rapid {
+                                worst[k] = worst[k].max(*h - z);
+                            } else if z < *h {
+                                *h = z;
+                                lowered = true;
+                            }
                         }
                     }
-                }
-                if lowered {
-                    let run = &rows[row + b * BLOCK..row + (b * BLOCK + BLOCK).min(nx)];
-                    row_top[b] = run.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+                    if lowered {
+                        tops.lowered(rows, local, b);
+                    }
                 }
             }
         }
@@ -236,8 +254,86 @@ fn cut_band(
 /// Cells of a row whose highest [`cut_band`] keeps.
 const BLOCK: usize = 8;
 
-/// Least (x, y) distance from (cx, cy) to the move's (x, y) line, mm.
-fn nearest(s: &Segment, cx: f64, cy: f64) -> f64 {
+/// Rows of a slab whose highest per run [`cut_band`] keeps.
+const TILE_ROWS: usize = 8;
+
+/// The highest cell of each run of [`BLOCK`] cells of a band's rows, and of
+/// each run's column over a slab of [`TILE_ROWS`] rows, kept exact as cells
+/// are lowered.
+struct Tops {
+    nx: usize,
+    blocks: usize,
+    rows: usize,
+    /// Per (row, run).
+    run: Vec<f64>,
+    /// Per (slab, run).
+    slab: Vec<f64>,
+}
+
+impl Tops {
+    fn new(z: &[f64], nx: usize) -> Tops {
+        let blocks = nx.div_ceil(BLOCK);
+        let rows = z.len() / nx;
+        let run: Vec<f64> = z
+            .chunks(nx)
+            .flat_map(|row| row.chunks(BLOCK).map(highest))
+            .collect();
+        let mut slab = vec![f64::NEG_INFINITY; rows.div_ceil(TILE_ROWS) * blocks];
+        for (j, row) in run.chunks(blocks).enumerate() {
+            let s = &mut slab[(j / TILE_ROWS) * blocks..][..blocks];
+            for (t, &h) in s.iter_mut().zip(row) {
+                *t = t.max(h);
+            }
+        }
+        Tops {
+            nx,
+            blocks,
+            rows,
+            run,
+            slab,
+        }
+    }
+
+    fn run(&self, row: usize, b: usize) -> f64 {
+        self.run[row * self.blocks + b]
+    }
+
+    /// Whether every run from `b0` to `b1` of the slab is at or below `floor`.
+    fn slab_at_or_below(&self, slab: usize, b0: usize, b1: usize, floor: f64) -> bool {
+        self.slab[slab * self.blocks + b0..=slab * self.blocks + b1]
+            .iter()
+            .all(|&t| t <= floor)
+    }
+
+    /// Run `b` of `row` had a cell lowered: its highest and its slab's again.
+    fn lowered(&mut self, z: &[f64], row: usize, b: usize) {
+        let start = row * self.nx + b * BLOCK;
+        let end = row * self.nx + (b * BLOCK + BLOCK).min(self.nx);
+        self.run[row * self.blocks + b] = highest(&z[start..end]);
+        let slab = row / TILE_ROWS;
+        let last = (slab * TILE_ROWS + TILE_ROWS).min(self.rows);
+        self.slab[slab * self.blocks + b] = (slab * TILE_ROWS..last)
+            .map(|j| self.run[j * self.blocks + b])
+            .fold(f64::NEG_INFINITY, f64::max);
+    }
+}
+
+fn highest(z: &[f64]) -> f64 {
+    z.iter().copied().fold(f64::NEG_INFINITY, f64::max)
+}
+
+/// Whether a ball of radius `r` whose tip passes `rise` below a cell's
+/// height (the cell's height less the move's lowest tip, plus the margin)
+/// stays above the cell all along the move: its profile at the cell's
+/// least (x, y) distance d from the move's line is at least `rise`, i.e.
+/// r − √(r² − d²) ≥ rise, squared so no root is taken.
+fn ball_cannot_reach(r: f64, rise: f64, s: &Segment, cx: f64, cy: f64) -> bool {
+    let q = r - rise;
+    q >= 0.0 && nearest_squared(s, cx, cy) >= r * r - q * q
+}
+
+/// Least (x, y) distance from (cx, cy) to the move's (x, y) line, squared, mm².
+fn nearest_squared(s: &Segment, cx: f64, cy: f64) -> f64 {
     let (ux, uy) = (s.to[0] - s.from[0], s.to[1] - s.from[1]);
     let (dx, dy) = (cx - s.from[0], cy - s.from[1]);
     let a = ux * ux + uy * uy;
@@ -246,7 +342,7 @@ fn nearest(s: &Segment, cx: f64, cy: f64) -> f64 {
     } else {
         0.0
     };
-    ((dx - t * ux).powi(2) + (dy - t * uy).powi(2)).sqrt()
+    (dx - t * ux).powi(2) + (dy - t * uy).powi(2)
 }
 
 /// Margin of the cullings in [`cut_band`], mm: far above rounding, far
@@ -303,6 +399,42 @@ impl Capsule {
                     let x = a[0] + (cy - a[1]) / (b[1] - a[1]) * (b[0] - a[0]);
                     lo = lo.min(x);
                     hi = hi.max(x);
+                }
+            }
+        }
+        (lo <= hi).then_some((lo, hi))
+    }
+
+    /// The x interval the capsule covers between the lines y = `y_lo` and
+    /// y = `y_hi`: each end disc at its point nearest the slab, and the
+    /// band's corners inside the slab with its sides' crossings of both
+    /// lines (the hull of the convex parts' own intervals). It holds every
+    /// [`Capsule::row`] of a line in the slab, up to the rounding of a side's
+    /// crossing.
+    fn slab(&self, y_lo: f64, y_hi: f64) -> Option<(f64, f64)> {
+        let r = self.r;
+        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+        for p in &self.ends {
+            let dy = (y_lo - p[1]).max(p[1] - y_hi).max(0.0);
+            if dy <= r {
+                let w = (r * r - dy * dy).sqrt();
+                lo = lo.min(p[0] - w);
+                hi = hi.max(p[0] + w);
+            }
+        }
+        if let Some(c) = &self.corners {
+            for p in c.iter().filter(|p| (y_lo..=y_hi).contains(&p[1])) {
+                lo = lo.min(p[0]);
+                hi = hi.max(p[0]);
+            }
+            for cy in [y_lo, y_hi] {
+                for e in 0..4 {
+                    let (a, b) = (c[e], c[(e + 1) % 4]);
+                    if (a[1] - cy) * (b[1] - cy) <= 0.0 && a[1] != b[1] {
+                        let x = a[0] + (cy - a[1]) / (b[1] - a[1]) * (b[0] - a[0]);
+                        lo = lo.min(x);
+                        hi = hi.max(x);
+                    }
                 }
             }
         }
