@@ -101,8 +101,12 @@ pub(super) fn overmold_plan(l: &Layout, seat_mm: f64) -> OvermoldPlan {
             vec![([-li, -h - e], [-h - e, h + e]), ([-h - e, -h], [-h, h])],
         ),
     ];
+    // Along x each half ends at the cross block's face (x = ±h), flush
+    // with it: past it a shim's end would stand in the halves' board (the
+    // board beyond the cross), leaving them a slot of the gap's width and a
+    // corner of half a gap that no cutter reaches.
     for (gap, yz) in &gaps {
-        for (half, x, pull) in [("head", [0.0, h + e], 1.0), ("tail", [-h - e, 0.0], -1.0)] {
+        for (half, x, pull) in [("head", [0.0, h], 1.0), ("tail", [-h, 0.0], -1.0)] {
             shims.push(SlidePlan {
                 name: format!("shim_{gap}_{half}"),
                 pull: Vector3::x() * pull,
