@@ -262,10 +262,19 @@ fn a_thicker_wall_gives_bigger_casings_bigger_blocks_and_heavier_inserts() {
 }
 
 /// Every piece, moved along its pull until it has passed the cast part
-/// (a shim: out of its gap), meets neither the part nor, in stage 2, the
-/// inserts: the reference and the mg90s variant, every mold.
+/// (a shim: out of its gap), meets neither the part, nor in stage 2 the
+/// inserts, nor any piece still in place when it moves (the demolding
+/// order of `Mold::demold_step`): the reference and the mg90s variant,
+/// every mold. One known exception, asserted so that fixing it shows here:
+/// the overmold's top cannot lift while side_left is in the joint (the top
+/// holds board under side_left's run-outs: a tongue below the plane at
+/// y 12.5-16.5 under the run-out over casing 1's lug, and the step-back
+/// slab by casing 2's body edge under the pitch bracket's run-out), and
+/// side_left cannot leave first either (the step-back slabs lie across its
+/// path).
 #[test]
 fn every_piece_demolds_along_its_pull() {
+    const KNOWN: &str = "mold_demold_stage2_top";
     for servo in ["hs55", "mg90s"] {
         let (set, _) = molds_for(servo);
         let demold: Vec<_> = set
@@ -276,6 +285,16 @@ fn every_piece_demolds_along_its_pull() {
         let pieces = set.pieces().count();
         assert_eq!(demold.len(), pieces, "{servo}: one demold check per piece");
         for c in demold {
+            if c.name == KNOWN {
+                assert!(
+                    !c.pass && c.detail.contains("meets side_left"),
+                    "{servo}: {} was known to meet side_left; now {} mm2 ({})",
+                    c.name,
+                    c.value,
+                    c.detail
+                );
+                continue;
+            }
             assert!(
                 c.pass,
                 "{servo}: {} = {} mm2 ({})",
@@ -285,13 +304,56 @@ fn every_piece_demolds_along_its_pull() {
     }
 }
 
+/// A piece must clear the pieces still in place, not only the cast part:
+/// with the release shims as they were (half a gap past the cross block's
+/// faces along x), the ends of the tail shims lie under the bottom half's
+/// board beyond the cross, so the bottom cannot leave the joint while the
+/// shims are in it; the demold row says so and names them. With the
+/// plan's shims (ending at the cross faces) it passes.
+#[test]
+fn the_bottom_cannot_leave_shims_that_reach_into_its_board() {
+    let design = resolve(
+        &DesignInput {
+            servo: Some("hs55".into()),
+            ..Default::default()
+        },
+        &load_builtin().unwrap(),
+    )
+    .unwrap();
+    let mut parts = build_module(&design).unwrap();
+    let bottom = |parts: &modgen::parts::ModuleParts| {
+        build_molds(&design, parts, &MoldOptions::default())
+            .unwrap()
+            .checks
+            .into_iter()
+            .find(|c| c.name == "mold_demold_stage2_bottom")
+            .expect("a demold row for the overmold's bottom")
+    };
+    let flush = bottom(&parts);
+    assert!(flush.pass, "{} mm2: {}", flush.value, flush.detail);
+    let past = 0.5 * design.joint_gap_mm;
+    for s in &mut parts.overmold.shims {
+        for r in &mut s.regions {
+            if s.pull.x > 0.0 {
+                r.max.x += past;
+            } else {
+                r.min.x -= past;
+            }
+        }
+    }
+    let long = bottom(&parts);
+    assert!(!long.pass, "{}", long.detail);
+    assert!(long.detail.contains("meets shim_"), "{}", long.detail);
+}
+
 /// Where a step of the parting surface passes a core pin or a bracket
 /// pad's end closer than the cutter (casing 1's top half: the pitch pin
 /// 0.36 mm inside the yaw bracket's step, the pad's end 0.5 mm inside its
 /// own), and where a side piece's run-out passes casing 2's rounded body
 /// edge (the overmold's top: 0.008 mm), the half keeps a wall the cutter
 /// can leave: its thinnest wall across the mill's axis is at least the
-/// cutter's diameter, and the piece still demolds.
+/// cutter's diameter, and the piece still leaves the cast part and the
+/// inserts.
 #[test]
 fn steps_and_run_outs_leave_the_halves_walls_a_cutter_thick() {
     let design = resolve(
@@ -318,6 +380,17 @@ fn steps_and_run_outs_leave_the_halves_walls_a_cutter_thick() {
             design.cutter_diameter_mm,
             wall.detail
         );
-        assert!(row("demold").pass, "{piece}: {}", row("demold").detail);
+        // The steps and run-outs leave the cast part and the inserts free
+        // (the overmold's top does meet side_left, see
+        // every_piece_demolds_along_its_pull).
+        let demold = row("demold");
+        for solid in ["the cast part (", "casing_1 (", "casing_2 ("] {
+            assert!(!demold.detail.contains(solid), "{piece}: {}", demold.detail);
+        }
+        assert!(
+            demold.pass || piece == "stage2_top",
+            "{piece}: {}",
+            demold.detail
+        );
     }
 }

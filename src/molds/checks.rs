@@ -196,40 +196,83 @@ fn cores_formed(mold: &Mold, parts: &ModuleParts) -> Vec<CheckResult> {
     ]
 }
 
-/// Area of the piece (and of the part) that meets the other when the piece
-/// moves along its pull far enough to clear the part, mm².
+/// What `piece` must clear as it leaves, by name: the cast part, the
+/// inserts and every other piece still in place when it moves (of its own
+/// demolding step or a later one, [`Mold::demold_step`]).
+fn still_in_place<'a>(mold: &'a Mold, piece: &MoldPiece) -> Vec<(&'a str, &'a Mesh)> {
+    let mut out = vec![("the cast part", &mold.cavity)];
+    for (kind, m) in mold.inserts.iter().zip(&mold.insert_meshes) {
+        out.push((kind.file_stem(), m));
+    }
+    let step = mold.demold_step(piece);
+    out.extend(
+        mold.pieces
+            .iter()
+            .filter(|p| p.name != piece.name && mold.demold_step(p) >= step)
+            .map(|p| (p.name.as_str(), &p.mesh)),
+    );
+    out
+}
+
+/// Area of the piece (and of what is still in place) that meets the other
+/// when the piece moves along its pull far enough to clear all of it, mm².
 fn demold(mold: &Mold, piece: &MoldPiece) -> CheckResult {
-    let d = Vector3::from(piece.pull_direction);
+    demold_past(
+        &piece.file_stem,
+        &piece.mesh,
+        &Vector3::from(piece.pull_direction),
+        piece.kind == PieceKind::Shim,
+        &still_in_place(mold, piece),
+    )
+}
+
+/// [`demold`] of a solid `mesh` pulled along `d` past the named solids
+/// `fixed` (the first is what the check's detail calls the cast part when
+/// nothing is met). A shim only has to leave its gap: it slides its own
+/// length out and is lifted away by hand; anything else moves until it
+/// has passed all of `fixed`.
+fn demold_past(
+    file_stem: &str,
+    mesh: &Mesh,
+    d: &Vector3<f64>,
+    shim: bool,
+    fixed: &[(&str, &Mesh)],
+) -> CheckResult {
     let extent = |m: &Mesh| {
         let (lo, hi) = m
             .vertices
             .iter()
             .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| {
-                let t = p.coords.dot(&d);
+                let t = p.coords.dot(d);
                 (a.min(t), b.max(t))
             });
         hi - lo
     };
-    // What the piece must leave: the cast part and, in stage 2, the
-    // inserts it is cast onto (one soup; rays only need the faces).
-    let mut cast = mold.cavity.clone();
-    for m in &mold.insert_meshes {
-        cast.append(m);
+    // One soup of everything fixed (rays only need the faces), with the
+    // first triangle of each solid in it.
+    let mut all = Mesh::new(Vec::new(), Vec::new());
+    let mut starts = Vec::with_capacity(fixed.len());
+    for (_, m) in fixed {
+        starts.push(all.triangles.len());
+        all.append(m);
     }
-    // A shim only has to leave its gap: it slides its own length out into
-    // the space the side pieces leave and is lifted out by hand. Every
-    // other piece moves until it has passed the whole cast part.
-    let travel = if piece.kind == PieceKind::Shim {
-        extent(&piece.mesh)
+    let owner = |t: usize| starts.partition_point(|&s| s <= t).saturating_sub(1);
+    let travel = if shim {
+        extent(mesh)
     } else {
-        extent(&piece.mesh) + extent(&cast)
+        extent(mesh) + extent(&all)
     };
-    let (a, b) = (TriangleSoup::new(&piece.mesh), TriangleSoup::new(&cast));
-    let (piece_area, at_piece) = swept_contact(&a, &b, &d, travel);
-    let (part_area, at_part) = swept_contact(&b, &a, &(-d), travel);
-    let area = piece_area + part_area;
+    let (a, b) = (TriangleSoup::new(mesh), TriangleSoup::new(&all));
+    let mut met = vec![0.0; fixed.len()];
+    let (piece_area, at_piece) = swept_contact(&a, &b, d, travel, |_, hit, area| {
+        met[owner(hit)] += area;
+    });
+    let (fixed_area, at_fixed) = swept_contact(&b, &a, &(-d), travel, |from, _, area| {
+        met[owner(from)] += area;
+    });
+    let area = piece_area + fixed_area;
     let at = at_piece
-        .or(at_part)
+        .or(at_fixed)
         .map(|c| {
             format!(
                 "; largest contact face at ({:.1}, {:.1}, {:.1}) mm",
@@ -237,26 +280,51 @@ fn demold(mold: &Mold, piece: &MoldPiece) -> CheckResult {
             )
         })
         .unwrap_or_default();
+    let mut hit: Vec<(&str, f64)> = fixed
+        .iter()
+        .zip(&met)
+        .filter(|(_, &m)| m > 0.0)
+        .map(|((n, _), &m)| (*n, m))
+        .collect();
+    hit.sort_by(|x, y| y.1.total_cmp(&x.1).then(x.0.cmp(y.0)));
+    let names = |v: Vec<String>| v.join(", ");
+    let what = if hit.is_empty() {
+        format!(
+            "clears {}",
+            names(fixed.iter().map(|(n, _)| n.to_string()).collect())
+        )
+    } else {
+        format!(
+            "meets {}",
+            names(
+                hit.iter()
+                    .map(|(n, m)| format!("{n} ({m:.2} mm2)"))
+                    .collect()
+            )
+        )
+    };
     CheckResult::new(
-        format!("mold_demold_{}", piece.file_stem),
+        format!("mold_demold_{file_stem}"),
         area,
         0.0,
         "mm2",
         Bound::AtMost,
         format!(
-            "moved {travel:.1} mm along ({:.0}, {:.0}, {:.0}): {piece_area:.2} mm2 of the piece and {part_area:.2} mm2 of the cast part meet the other{at}",
+            "moved {travel:.1} mm along ({:.0}, {:.0}, {:.0}): {piece_area:.2} mm2 of the piece and {fixed_area:.2} mm2 of what is still in place meet the other; {what}{at}",
             d.x, d.y, d.z
         ),
     )
 }
 
 /// Area of `moving` whose surface, moved along `d` up to `travel`, enters
-/// `fixed`.
+/// `fixed`; `met` hears each sample that does (the moving triangle, the
+/// fixed triangle it meets first, the sample's share of the area).
 fn swept_contact(
     moving: &TriangleSoup,
     fixed: &TriangleSoup,
     d: &Vector3<f64>,
     travel: f64,
+    mut met: impl FnMut(usize, usize, f64),
 ) -> (f64, Option<Point3<f64>>) {
     let mut area = 0.0;
     let mut worst: Option<(f64, Point3<f64>)> = None;
@@ -267,9 +335,10 @@ fn swept_contact(
         let n = moving.normal[t];
         for p in moving.samples(t) {
             let origin = p - n * RAY_INSET_MM;
-            if let Some((s, _)) = fixed.first_hit(&origin, d, 0.0, |_| true) {
+            if let Some((s, hit)) = fixed.first_hit(&origin, d, 0.0, |_| true) {
                 if s <= travel {
                     area += 0.25 * moving.area[t];
+                    met(t, hit, 0.25 * moving.area[t]);
                     if worst.is_none_or(|(a, _)| moving.area[t] > a) {
                         worst = Some((moving.area[t], moving.centroid[t]));
                     }
@@ -566,6 +635,48 @@ mod tests {
             bbox_max_mm: [20.0, 20.0, 60.0],
             volume_m3: 0.0,
         }
+    }
+
+    fn unit_box(x: f64, y: f64) -> Mesh {
+        cuboid(Point3::new(x, y, 0.0), Point3::new(x + 1.0, y + 1.0, 1.0)).unwrap()
+    }
+
+    #[test]
+    fn a_piece_that_slides_into_a_piece_still_in_place_is_flagged_with_its_name() {
+        // A 1 mm cube pulled along +x, a cast part beside it (off its path)
+        // and another piece 1 mm ahead of it on its path.
+        let (piece, part) = (unit_box(0.0, 0.0), unit_box(0.0, 2.0));
+        let ahead = unit_box(2.0, 0.0);
+        let x = Vector3::x();
+        let fixed = [("the cast part", &part), ("bottom", &ahead)];
+        let row = demold_past("cube", &piece, &x, false, &fixed);
+        // Every point of its surface runs into the piece ahead (6 mm2), and
+        // every point of that piece's surface, seen from the cube, runs
+        // into the cube (6 mm2): 12 mm2, all of it charged to `bottom`.
+        assert!(!row.pass, "{}", row.detail);
+        assert!((row.value - 12.0).abs() < 1e-9, "{}", row.value);
+        assert!(
+            row.detail.contains("meets bottom (12.00 mm2)"),
+            "{}",
+            row.detail
+        );
+        assert!(!row.detail.contains("the cast part ("), "{}", row.detail);
+        // Against the cast part alone (what the check swept before) it passes.
+        let alone = demold_past("cube", &piece, &x, false, &fixed[..1]);
+        assert!(alone.pass, "{}", alone.detail);
+        assert!(
+            alone.detail.contains("clears the cast part"),
+            "{}",
+            alone.detail
+        );
+        // A shim only slides its own length (1 mm): a piece 1.5 mm past its
+        // end is not in its way, though it is in the way of anything else.
+        let far = unit_box(2.5, 0.0);
+        let fixed = [("the cast part", &part), ("bottom", &far)];
+        assert!(demold_past("shim", &piece, &x, true, &fixed).pass);
+        assert!(!demold_past("cube", &piece, &x, false, &fixed).pass);
+        // Pulled the other way it clears both.
+        assert!(demold_past("cube", &piece, &(-x), false, &fixed).pass);
     }
 
     #[test]

@@ -6,7 +6,9 @@
 //! down to the pocket floor, even below the plane). Each core the part
 //! declares is its own piece with a flange seated in the halves. The sprue
 //! stands on the cavity's highest point, a vent on every other high point,
-//! and four round keys on the parting plane locate the halves.
+//! and four round keys on the parting plane locate the halves. Demolding
+//! order ([`super::Mold::demold_step`]): the cores slide out of the closed
+//! mold, the top lifts off, and the part is lifted off the bottom.
 //!
 //! Everything is built around the part at its design size, in the module
 //! frame, and then scaled about the joint centre by the shrinkage factor:

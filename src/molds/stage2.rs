@@ -15,8 +15,13 @@
 //! joint gaps between the cross block and the lugs, each in two halves that
 //! slide out along x away from the pin crossing the gap. A release sleeve
 //! lines each bore when the pin-interface clearance is above zero, so the
-//! cured pins turn free. Demolding order: side pieces, then shims, top,
-//! sleeves, and the cast joint lifted off the bottom.
+//! cured pins turn free. Demolding order ([`Mold::demold_step`]): the top
+//! lifts off, the cast joint is lifted off the bottom with the side pieces,
+//! shims and sleeves still in it (the side pieces' run-outs give board to
+//! the halves across their path, and the tail shims face the halves' board
+//! beyond the cross, so neither can leave while the halves are closed),
+//! then the side pieces slide out of the joint, and last the shims (into
+//! the space the side pieces leave) and the sleeves.
 //!
 //! The block is not scaled for shrinkage: the inserts are finished parts
 //! and fix the cavity's size; the cross shrinks onto nothing (its pins

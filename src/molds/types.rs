@@ -192,6 +192,29 @@ pub struct MoldSet {
 }
 
 impl Mold {
+    /// The step of the demolding at which `piece` leaves. Stage 1: the
+    /// cores slide out of the closed mold (0), the top lifts off (1) and the
+    /// part is lifted off the bottom (2). Stage 2: the top lifts off (0),
+    /// the cast joint is lifted off the bottom (1) with the side pieces,
+    /// shims and sleeves still in it (loose pieces: the side pieces' run-outs
+    /// give board to the halves across their path, so they cannot leave
+    /// before the halves), then the side pieces slide out of the joint (2)
+    /// and last the shims and sleeves (3), the shims into the space the side
+    /// pieces leave. A piece must clear, along its pull, the cast part, the
+    /// inserts and every other piece of its own step or a later one: those
+    /// are still in place when it moves (pieces of one step leave in any
+    /// order).
+    pub fn demold_step(&self, piece: &MoldPiece) -> u8 {
+        let top = piece.kind == PieceKind::Half && piece.pull_direction[2] > 0.0;
+        match (self.stage, piece.kind) {
+            (MoldStage::Stage1, PieceKind::Half) => 1 + u8::from(!top),
+            (MoldStage::Stage1, _) => 0,
+            (MoldStage::Stage2, PieceKind::Half) => u8::from(!top),
+            (MoldStage::Stage2, PieceKind::Core | PieceKind::Closure) => 2,
+            (MoldStage::Stage2, PieceKind::Shim | PieceKind::Sleeve) => 3,
+        }
+    }
+
     /// The openings `piece` drills: those sized to a drill, in the top half
     /// (the openings run up +z from the cavity through it), from its +z
     /// setup; none for any other piece or a top half without that setup.

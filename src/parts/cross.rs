@@ -52,9 +52,9 @@ const SLIDE_SEAT_MM: f64 = 0.01;
 
 pub(super) fn overmold_plan(l: &Layout, seat_mm: f64) -> OvermoldPlan {
     let (h, li) = (l.cross_half, l.lug_inner);
-    // Each shim reaches half a gap past the block's faces, so the lug discs
-    // (of the block's half size) lie strictly inside its faces rather than
-    // touching its edges.
+    // Across y and z each shim reaches half a gap past the block's faces,
+    // so the lug discs (of the block's half size) lie strictly inside its
+    // faces rather than touching its edges.
     let e = 0.5 * (li - h);
     let boxed = |x: [f64; 2], y: [f64; 2], z: [f64; 2]| Aabb {
         min: Point3::new(x[0], y[0], z[0]),
@@ -84,9 +84,9 @@ pub(super) fn overmold_plan(l: &Layout, seat_mm: f64) -> OvermoldPlan {
             runs_out: true,
         }
     };
-    // Each shim reaches half a gap past the block's faces (`e`), so the
-    // lug discs (of the block's half size) lie strictly inside its faces
-    // rather than touching its edges; where an upper or lower shim and a
+    // Across y and z each shim reaches half a gap past the block's faces
+    // (`e`), so the lug discs (of the block's half size) lie strictly
+    // inside its faces rather than touching its edges; where an upper or lower shim and a
     // side one would then overlap, the upper or lower one has it.
     let mut shims = Vec::new();
     let gaps: [(&str, Vec<YzSpan>); 4] = [
