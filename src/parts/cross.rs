@@ -52,9 +52,9 @@ const SLIDE_SEAT_MM: f64 = 0.01;
 
 pub(super) fn overmold_plan(l: &Layout, seat_mm: f64) -> OvermoldPlan {
     let (h, li) = (l.cross_half, l.lug_inner);
-    // Each shim reaches half a gap past the block's faces, so the lug discs
-    // (of the block's half size) lie strictly inside its faces rather than
-    // touching its edges.
+    // Across y and z each shim reaches half a gap past the block's faces,
+    // so the lug discs (of the block's half size) lie strictly inside its
+    // faces rather than touching its edges.
     let e = 0.5 * (li - h);
     let boxed = |x: [f64; 2], y: [f64; 2], z: [f64; 2]| Aabb {
         min: Point3::new(x[0], y[0], z[0]),
@@ -84,9 +84,9 @@ pub(super) fn overmold_plan(l: &Layout, seat_mm: f64) -> OvermoldPlan {
             runs_out: true,
         }
     };
-    // Each shim reaches half a gap past the block's faces (`e`), so the
-    // lug discs (of the block's half size) lie strictly inside its faces
-    // rather than touching its edges; where an upper or lower shim and a
+    // Across y and z each shim reaches half a gap past the block's faces
+    // (`e`), so the lug discs (of the block's half size) lie strictly
+    // inside its faces rather than touching its edges; where an upper or lower shim and a
     // side one would then overlap, the upper or lower one has it.
     let mut shims = Vec::new();
     let gaps: [(&str, Vec<YzSpan>); 4] = [
@@ -101,8 +101,12 @@ pub(super) fn overmold_plan(l: &Layout, seat_mm: f64) -> OvermoldPlan {
             vec![([-li, -h - e], [-h - e, h + e]), ([-h - e, -h], [-h, h])],
         ),
     ];
+    // Along x each half ends at the cross block's face (x = ±h), flush
+    // with it: past it a shim's end would stand in the halves' board (the
+    // board beyond the cross), leaving them a slot of the gap's width and a
+    // corner of half a gap that no cutter reaches.
     for (gap, yz) in &gaps {
-        for (half, x, pull) in [("head", [0.0, h + e], 1.0), ("tail", [-h - e, 0.0], -1.0)] {
+        for (half, x, pull) in [("head", [0.0, h], 1.0), ("tail", [-h, 0.0], -1.0)] {
             shims.push(SlidePlan {
                 name: format!("shim_{gap}_{half}"),
                 pull: Vector3::x() * pull,
