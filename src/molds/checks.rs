@@ -34,16 +34,25 @@ pub fn mold_checks(
     cutter_mm: f64,
     opts: &MoldOptions,
 ) -> Vec<CheckResult> {
+    use rayon::prelude::*;
     let mut out = vec![tiling(mold), overlap(mold)];
     out.extend(cores_formed(mold, parts));
-    for p in &mold.pieces {
-        out.push(demold(mold, p));
-        if let Some(side) = &p.machining_side {
-            let up = Vector3::from(side.up);
-            out.push(reach(mold, p, cutter_mm, opts));
-            out.push(wall(p, &up, cutter_mm));
-        }
-    }
+    // Each piece's rows are its own: the pieces on rayon's pool, their rows
+    // in the pieces' order.
+    let per_piece: Vec<Vec<CheckResult>> = mold
+        .pieces
+        .par_iter()
+        .map(|p| {
+            let mut rows = vec![demold(mold, p)];
+            if let Some(side) = &p.machining_side {
+                let up = Vector3::from(side.up);
+                rows.push(reach(mold, p, cutter_mm, opts));
+                rows.push(wall(p, &up, cutter_mm));
+            }
+            rows
+        })
+        .collect();
+    out.extend(per_piece.into_iter().flatten());
     out
 }
 

@@ -154,9 +154,12 @@ pub fn build_molds(
             allowed: "0 to 5 percent".into(),
         });
     }
-    let molds = parts
+    // The casings' molds are independent: on rayon's pool, each result in
+    // the casings' order (so the first error reported is the first casing's).
+    use rayon::prelude::*;
+    let molds: Vec<Result<Mold, MoldError>> = parts
         .casting
-        .iter()
+        .par_iter()
         .map(|plan| {
             stage1_mold(&Stage1Input {
                 part: parts.part(plan.part),
@@ -168,8 +171,8 @@ pub fn build_molds(
                 drills: &opts.drills,
             })
         })
-        .collect::<Result<Vec<_>, _>>()?;
-    let mut molds = molds;
+        .collect();
+    let mut molds = molds.into_iter().collect::<Result<Vec<_>, _>>()?;
     let overmold = stage2_mold(&Stage2Input {
         parts,
         casings: [&molds[0].formed_part, &molds[1].formed_part],
@@ -180,10 +183,12 @@ pub fn build_molds(
     })?;
     molds.push(overmold);
     let checks = if opts.run_checks {
+        // Each mold's rows in order, the molds on rayon's pool.
         molds
-            .iter()
-            .flat_map(|m| checks::mold_checks(m, parts, cutter, opts))
-            .collect()
+            .par_iter()
+            .map(|m| checks::mold_checks(m, parts, cutter, opts))
+            .collect::<Vec<_>>()
+            .concat()
     } else {
         Vec::new()
     };

@@ -39,8 +39,8 @@ struct Tri {
     edges: [Edge; 3],
 }
 
-/// An edge's (x, y) length, unit direction, slope and √(1 + slope²),
-/// worked out once (the same expressions a query would evaluate).
+/// An edge's (x, y) length, unit direction, slope, √(1 + slope²) and the
+/// slope over that root, worked out once (no division in a query).
 #[derive(Debug, Clone, Copy)]
 struct Edge {
     l: f64,
@@ -48,6 +48,7 @@ struct Edge {
     ey: f64,
     m: f64,
     k: f64,
+    m_over_k: f64,
 }
 
 impl Edge {
@@ -57,7 +58,14 @@ impl Edge {
         let (ex, ey) = (ux / l, uy / l);
         let m = (b[2] - a[2]) / l;
         let k = (1.0 + m * m).sqrt();
-        Edge { l, ex, ey, m, k }
+        Edge {
+            l,
+            ex,
+            ey,
+            m,
+            k,
+            m_over_k: m / k,
+        }
     }
 }
 
@@ -184,8 +192,10 @@ impl DropCutter {
         if fi < -1.0 || fj < -1.0 || fi >= self.nx as f64 + 1.0 || fj >= self.ny as f64 + 1.0 {
             return None;
         }
-        let i = (fi.floor().max(0.0) as usize).min(self.nx - 1);
-        let j = (fj.floor().max(0.0) as usize).min(self.ny - 1);
+        // ⌊f⌋ clamped at 0 is f truncated once f ≥ 0 (no libm `floor` call
+        // on the baseline target).
+        let i = (fi.max(0.0) as usize).min(self.nx - 1);
+        let j = (fj.max(0.0) as usize).min(self.ny - 1);
         let k = j * self.nx + i;
         let bucket = &self.items[self.start[k] as usize..self.start[k + 1] as usize];
         // Ball: the centre can rise R above a triangle's top at most.
@@ -293,7 +303,18 @@ fn ball_contact(t: &Tri, x: f64, y: f64, r: f64, mut best: f64) -> f64 {
             best = best.max((t.w - nx * px - ny * py) / nz + r * nz);
         }
     }
-    for (e, &Edge { l, ex, ey, m, k }) in t.edges.iter().enumerate() {
+    for (
+        e,
+        &Edge {
+            l,
+            ex,
+            ey,
+            m,
+            k,
+            m_over_k,
+        },
+    ) in t.edges.iter().enumerate()
+    {
         let a = t.p[e];
         if l < 1e-12 {
             continue; // vertical edge: its ends are vertices
@@ -312,7 +333,7 @@ fn ball_contact(t: &Tri, x: f64, y: f64, r: f64, mut best: f64) -> f64 {
             continue;
         }
         let rc = (r2 - d * d).sqrt();
-        let sc = s0 + rc * m / k;
+        let sc = s0 + rc * m_over_k;
         if (0.0..=l).contains(&sc) {
             best = best.max(base + rc * k);
         }
