@@ -154,19 +154,31 @@ pub fn run(args: BuildArgs) -> Result<(), CliError> {
         if args.no_molds {
             return Ok(None);
         }
-        let molds = crate::molds::build_molds(
+        // The programs read the mold pieces, not the mold checks: the checks
+        // run beside the programs.
+        let mold_opts = crate::molds::MoldOptions::from_checks(&opts);
+        let mut molds = crate::molds::build_molds(
             &output.design,
             &output.parts,
-            &crate::molds::MoldOptions::from_checks(&opts),
+            &crate::molds::MoldOptions {
+                run_checks: false,
+                ..mold_opts.clone()
+            },
         )
         .map_err(mold_error)?;
-        let programs = crate::pipeline::plan_toolpaths(
-            &molds,
-            &output.design,
-            &catalog,
-            &crate::toolpath::ToolpathOptions::default(),
-        )
-        .map_err(|e| CliError::Failed(format!("toolpaths: {e}")))?;
+        let (checks, programs) = rayon::join(
+            || crate::molds::check_molds(&molds.molds, &output.design, &output.parts, &mold_opts),
+            || {
+                crate::pipeline::plan_toolpaths(
+                    &molds,
+                    &output.design,
+                    &catalog,
+                    &crate::toolpath::ToolpathOptions::default(),
+                )
+            },
+        );
+        molds.checks = checks;
+        let programs = programs.map_err(|e| CliError::Failed(format!("toolpaths: {e}")))?;
         Ok(Some((molds, programs)))
     };
     let (tooling, gait) = rayon::join(tooling, || output.gait_stage(&loop_opts));

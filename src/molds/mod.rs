@@ -183,14 +183,27 @@ pub fn build_molds(
     })?;
     molds.push(overmold);
     let checks = if opts.run_checks {
-        // Each mold's rows in order, the molds on rayon's pool.
-        molds
-            .par_iter()
-            .map(|m| checks::mold_checks(m, parts, cutter, opts))
-            .collect::<Vec<_>>()
-            .concat()
+        check_molds(&molds, design, parts, opts)
     } else {
         Vec::new()
     };
     Ok(MoldSet { molds, checks })
+}
+
+/// The checks of built molds (what [`build_molds`] adds with
+/// `opts.run_checks`): a caller with other work that reads only the molds
+/// (their programs) can build them without checks and run these beside it.
+pub fn check_molds(
+    molds: &[Mold],
+    design: &ResolvedDesign,
+    parts: &ModuleParts,
+    opts: &MoldOptions,
+) -> Vec<crate::checks::CheckResult> {
+    use rayon::prelude::*;
+    // Each mold's rows in order, the molds on rayon's pool.
+    molds
+        .par_iter()
+        .map(|m| checks::mold_checks(m, parts, design.cutter_diameter_mm, opts))
+        .collect::<Vec<_>>()
+        .concat()
 }
