@@ -372,7 +372,6 @@ fn ball_passes(
     only: Option<&[bool]>,
     kind: [OperationKind; 2],
     m: &Machining,
-    opts: &ToolpathOptions,
     clear: Clearance,
 ) -> (Vec<Operation>, Reach) {
     let tool = ball.tool;
@@ -385,10 +384,12 @@ fn ball_passes(
         Some(mask) => split_to_mask(passes, mask, &f.grid),
     };
     let rows = keep(raster_rows(&cl, f.lo, f.hi, step * half, sample));
-    let wl_grid = ClGrid::sample(&cl, f.lo, f.hi, opts.grid_mm);
+    // The waterlines' grid is the reach's: its cutter-location heights at
+    // the frame's cell centres, each found once.
+    let reach = ball.reach(f);
+    let wl_grid = ClGrid::from_cell_centres(&reach.cl);
     let kept = only.map(|mask| (&f.grid, mask));
     let walls = keep(waterlines(&cl, &wl_grid, step * half, kept));
-    let reach = ball.reach(f);
     let mut v = vec![passes_operation(kind[0], tool, &cl, &rows, clear)];
     if !walls.is_empty() {
         v.push(passes_operation(kind[1], tool, &cl, &walls, clear));
@@ -408,12 +409,10 @@ struct Passes<'a> {
 }
 
 // The frame, the three cutters and the settings of one setup's passes.
-#[allow(clippy::too_many_arguments)]
 fn setup_passes<'a>(
     f: &Frame,
     (rough, finish, rest): (&Tool, &'a Tool, Option<&'a Tool>),
     m: &Machining,
-    opts: &ToolpathOptions,
     clear: Clearance,
     limit: f64,
 ) -> Passes<'a> {
@@ -430,7 +429,6 @@ fn setup_passes<'a>(
         within.map(|z| z.cells.as_slice()),
         finishing,
         m,
-        opts,
         clear,
     );
     ops.extend(finish_ops);
@@ -450,7 +448,7 @@ fn setup_passes<'a>(
             }
             let rest_kind = [OperationKind::Rest, OperationKind::Rest];
             let (rest_ops, reach) =
-                ball_passes(f, &rest_ball, Some(&zone_rest), rest_kind, m, opts, clear);
+                ball_passes(f, &rest_ball, Some(&zone_rest), rest_kind, m, clear);
             ops.extend(rest_ops);
             for (a, b) in reached.z.iter_mut().zip(&reach.reached.z) {
                 *a = a.min(*b);
@@ -493,7 +491,7 @@ pub fn plan_piece(
         mut ops,
         balls,
         unreachable,
-    } = setup_passes(&f, (&rough, &finish, rest.as_ref()), m, opts, clear, limit);
+    } = setup_passes(&f, (&rough, &finish, rest.as_ref()), m, clear, limit);
     let drill_ops = drilling_operations(piece, &f.holes, cutters, m, clear)?;
 
     // Program, tool table, simulation, times.

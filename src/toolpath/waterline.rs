@@ -29,16 +29,14 @@ pub struct ClGrid {
 }
 
 impl ClGrid {
-    /// Samples `cl` on nodes spaced at most `step` over [lo, hi].
-    pub fn sample(cl: &ClSurface, lo: [f64; 2], hi: [f64; 2], step: f64) -> ClGrid {
-        let xs = spaced(lo[0], hi[0], step);
-        let ys = spaced(lo[1], hi[1], step);
-        // Rows on the available cores, collected in order.
-        let z = ys
-            .par_iter()
-            .flat_map_iter(|&y| xs.iter().map(move |&x| cl.z(x, y)))
-            .collect();
-        ClGrid { xs, ys, z }
+    /// The nodes of a grid of exact cutter-location heights at its cell
+    /// centres (a reach's `cl`: the same heights, not sampled again).
+    pub fn from_cell_centres(cl: &HeightGrid) -> ClGrid {
+        ClGrid {
+            xs: (0..cl.nx).map(|i| cl.xy(i, 0).0).collect(),
+            ys: (0..cl.ny).map(|j| cl.xy(0, j).1).collect(),
+            z: cl.z.clone(),
+        }
     }
 
     fn at(&self, i: usize, j: usize) -> f64 {
