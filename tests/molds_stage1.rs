@@ -265,16 +265,13 @@ fn a_thicker_wall_gives_bigger_casings_bigger_blocks_and_heavier_inserts() {
 /// (a shim: out of its gap), meets neither the part, nor in stage 2 the
 /// inserts, nor any piece still in place when it moves (the demolding
 /// order of `Mold::demold_step`): the reference and the mg90s variant,
-/// every mold. One known exception, asserted so that fixing it shows here:
-/// the overmold's top cannot lift while side_left is in the joint (the top
-/// holds board under side_left's run-outs: a tongue below the plane at
-/// y 12.5-16.5 under the run-out over casing 1's lug, and the step-back
-/// slab by casing 2's body edge under the pitch bracket's run-out), and
-/// side_left cannot leave first either (the step-back slabs lie across its
-/// path).
+/// every mold. The overmold's top once could not lift while side_left was
+/// in the joint (it held board under side_left's run-outs: a tongue below
+/// the plane over casing 1's yaw bracket, under the run-out over its lug,
+/// and the step-back slab by casing 2's body edge, under the pitch
+/// bracket's run-out): no exception is allowed now.
 #[test]
 fn every_piece_demolds_along_its_pull() {
-    const KNOWN: &str = "mold_demold_stage2_top";
     for servo in ["hs55", "mg90s"] {
         let (set, _) = molds_for(servo);
         let demold: Vec<_> = set
@@ -285,16 +282,6 @@ fn every_piece_demolds_along_its_pull() {
         let pieces = set.pieces().count();
         assert_eq!(demold.len(), pieces, "{servo}: one demold check per piece");
         for c in demold {
-            if c.name == KNOWN {
-                assert!(
-                    !c.pass && c.detail.contains("meets side_left"),
-                    "{servo}: {} was known to meet side_left; now {} mm2 ({})",
-                    c.name,
-                    c.value,
-                    c.detail
-                );
-                continue;
-            }
             assert!(
                 c.pass,
                 "{servo}: {} = {} mm2 ({})",
@@ -380,17 +367,12 @@ fn steps_and_run_outs_leave_the_halves_walls_a_cutter_thick() {
             design.cutter_diameter_mm,
             wall.detail
         );
-        // The steps and run-outs leave the cast part and the inserts free
-        // (the overmold's top does meet side_left, see
-        // every_piece_demolds_along_its_pull).
+        // The steps and run-outs leave the cast part, the inserts and the
+        // pieces still in place free.
         let demold = row("demold");
         for solid in ["the cast part (", "casing_1 (", "casing_2 ("] {
             assert!(!demold.detail.contains(solid), "{piece}: {}", demold.detail);
         }
-        assert!(
-            demold.pass || piece == "stage2_top",
-            "{piece}: {}",
-            demold.detail
-        );
+        assert!(demold.pass, "{piece}: {}", demold.detail);
     }
 }

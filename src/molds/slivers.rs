@@ -19,7 +19,8 @@
 //! - A side piece's run-out, the path it leaves the block along, steps
 //!   back from a solid it passes ([`run_out_slabs`]): the halves get a
 //!   cutter of board there (casing 2's rounded body edge, 0.01 mm past the
-//!   run-out's end).
+//!   run-out's end), through the piece's run-outs stacked on it (the half
+//!   lifts the whole column before the side piece leaves).
 //!
 //! The thickness is measured as the wall check measures it: across the
 //! face, along its normal, on a grid of rays over the face.
@@ -332,12 +333,15 @@ pub(super) fn widening_slabs(step: &Aabb, c: &Clearance, pull: &Vector3<f64>) ->
 /// run-out is only the path the piece leaves the block along, not board it
 /// must form, so the halves may hold that board instead, where the half
 /// that holds a point of it (`half_pull`: that half's pull) leaves the
-/// cast part with it.
+/// cast part with it. Each slab runs up and down through the boxes of
+/// `stack` (the piece's run-outs) on its footprint, so the half lifts its
+/// whole column with no run-out left over it.
 pub(super) fn run_out_slabs(
     run_out: &Aabb,
     faces: &[BoxFace],
     c: &Clearance,
     half_pull: HalfPull,
+    stack: &[Aabb],
 ) -> Vec<Aabb> {
     let mut out = Vec::new();
     for &face in faces {
@@ -345,9 +349,10 @@ pub(super) fn run_out_slabs(
         // new face; the face's slabs are kept only if all of them leave.
         let (mut from, mut slabs) = (*run_out, Vec::new());
         let cleared = (0..MAX_MOVES).try_for_each(|_| {
-            let Some(s) = step_back(&from, face, c) else {
+            let Some(mut s) = step_back(&from, face, c) else {
                 return Err(true);
             };
+            stacked_through(&mut s, stack);
             if !sweeps_clear(&s, half_pull, c) {
                 return Err(false);
             }
@@ -367,6 +372,34 @@ pub(super) fn run_out_slabs(
         }
     }
     out
+}
+
+/// Whether two boxes overlap along axis `i` (more than touch).
+pub(super) fn overlaps(p: &Aabb, q: &Aabb, i: usize) -> bool {
+    p.min[i] < q.max[i] && q.min[i] < p.max[i]
+}
+
+/// `slab` run up and down through every box of `stack` (the piece's other
+/// run-outs) stacked on its footprint: the half that takes the slab lifts
+/// its whole column, so no run-out may stay over (or under) it.
+fn stacked_through(slab: &mut Aabb, stack: &[Aabb]) {
+    loop {
+        let (lo, hi) = (slab.min.z, slab.max.z);
+        for r in stack {
+            if !(overlaps(r, slab, 0) && overlaps(r, slab, 1)) {
+                continue;
+            }
+            if r.min.z <= slab.max.z && r.max.z > slab.max.z {
+                slab.max.z = r.max.z;
+            }
+            if r.max.z >= slab.min.z && r.min.z < slab.min.z {
+                slab.min.z = r.min.z;
+            }
+        }
+        if (slab.min.z, slab.max.z) == (lo, hi) {
+            return;
+        }
+    }
 }
 
 /// The slab a run-out gives up behind `face` of `from` so the board
@@ -466,8 +499,36 @@ mod tests {
         };
         let run_out = aabb([0.0, -8.0, -4.0], [10.0, 8.0, 4.0]);
         let faces = [BoxFace { axis: 0, side: 1.0 }];
-        let slabs = run_out_slabs(&run_out, &faces, &c, &|_| Vector3::z());
+        let slabs = run_out_slabs(&run_out, &faces, &c, &|_| Vector3::z(), &[]);
         let back = slabs.iter().map(|s| s.min.x).fold(run_out.max.x, f64::min);
         assert!(10.01 - back >= CUTTER, "the run-out ends {back} mm");
+    }
+
+    #[test]
+    fn a_step_back_runs_through_the_run_outs_stacked_on_it() {
+        // The body 0.01 mm beyond a run-out's +x face, and a second run-out
+        // of the piece standing on the first over the whole span.
+        let body = cuboid(Point3::new(10.01, -5.0, -5.0), Point3::new(15.0, 5.0, 5.0)).unwrap();
+        let taken = TriangleSoup::new(&body);
+        let block = aabb([-20.0; 3], [20.0; 3]);
+        let c = Clearance {
+            taken: &taken,
+            cutter_mm: CUTTER,
+            block: &block,
+        };
+        let run_out = aabb([0.0, -8.0, -4.0], [10.0, 8.0, 4.0]);
+        let stacked = aabb([0.0, -8.0, 3.0], [10.0, 8.0, 7.0]);
+        let faces = [BoxFace { axis: 0, side: 1.0 }];
+        let up = |_: &Point3<f64>| Vector3::z();
+        // Alone, the slab keeps the run-out's own height: the run-out over
+        // it would stay in the half's way.
+        let alone = run_out_slabs(&run_out, &faces, &c, &up, &[]);
+        assert!(!alone.is_empty() && alone.iter().all(|s| s.max.z == run_out.max.z));
+        // With the stack, every slab reaches the top of the run-out on it.
+        let slabs = run_out_slabs(&run_out, &faces, &c, &up, &[run_out, stacked]);
+        assert!(!slabs.is_empty());
+        for s in &slabs {
+            assert_eq!((s.min.z, s.max.z), (run_out.min.z, stacked.max.z), "{s:?}");
+        }
     }
 }

@@ -21,14 +21,18 @@
 //! the halves across their path, and the tail shims face the halves' board
 //! beyond the cross, so neither can leave while the halves are closed),
 //! then the side pieces slide out of the joint, and last the shims (into
-//! the space the side pieces leave) and the sleeves.
+//! the space the side pieces leave) and the sleeves. So that the halves can
+//! leave first, neither holds board in a side piece's column: a run-out on
+//! the plane over board the parting surface would give the top below it
+//! (over casing 1's yaw bracket) reaches down and takes that board, and a
+//! run-out's step-back runs through the piece's run-outs stacked on it.
 //!
 //! The block is not scaled for shrinkage: the inserts are finished parts
 //! and fix the cavity's size; the cross shrinks onto nothing (its pins
 //! shrink away from their bores, which only frees the joint).
 
 use super::parting::{halves, PartingRegions};
-use super::slivers::{run_out_slabs, BoxFace, Clearance, HalfPull, SIDE_FACES};
+use super::slivers::{overlaps, run_out_slabs, BoxFace, Clearance, HalfPull, SIDE_FACES};
 use super::solids::{block, grown, OVERSHOOT_MM};
 use super::stage1::openings;
 use super::{Mold, MoldError, MoldPiece, MoldStage, PieceKind};
@@ -138,10 +142,16 @@ pub fn stage2_mold(input: &Stage2Input) -> Result<Mold, MoldError> {
         block: &bb,
     };
     let half_pull = |p: &Point3<f64>| half_pull(parts, p);
+    let tongues = top_tongues(parts, &bb);
+    let run_outs = RunOuts {
+        clearance: &clearance,
+        half_pull: &half_pull,
+        tongues: &tongues,
+    };
     let slides = plan
         .slides
         .iter()
-        .map(|s| Ok((s, slide_solid(s, &bb, Some((&clearance, &half_pull)))?)))
+        .map(|s| Ok((s, slide_solid(s, &bb, Some(&run_outs))?)))
         .collect::<Result<Vec<_>, GeometryError>>()
         .map_err(geo)?;
     let slide_union =
@@ -317,25 +327,65 @@ fn sleeve(b: &PinBore) -> Result<Mesh, GeometryError> {
     difference(&outer, &inner)
 }
 
+/// What a side piece's run-outs are fitted to.
+struct RunOuts<'a> {
+    /// The solids a run-out passes, for its step-backs.
+    clearance: &'a Clearance<'a>,
+    /// The pull of the half that holds a point's board.
+    half_pull: HalfPull<'a>,
+    /// The board the parting surface gives the top below the plane (each
+    /// cut open to the top, clipped to the block and the plane).
+    tongues: &'a [Aabb],
+}
+
+/// The board below the cross's parting plane that the parting surface
+/// gives the top ([`halves_of`]'s steps down into the cuts open to +z),
+/// each clipped to the block and ending at the plane.
+fn top_tongues(parts: &ModuleParts, bb: &Aabb) -> Vec<Aabb> {
+    let plane = parts.cross.parting.plane_mm;
+    parts
+        .casting
+        .iter()
+        .flat_map(|c| &c.open_cuts)
+        .filter_map(|c| {
+            let mut t = Aabb {
+                min: Point3::from(c.min.coords.zip_map(&bb.min.coords, f64::max)),
+                max: Point3::from(c.max.coords.zip_map(&bb.max.coords, f64::min)),
+            };
+            t.max.z = t.max.z.min(plane);
+            (0..3).all(|i| t.max[i] > t.min[i]).then_some(t)
+        })
+        .collect()
+}
+
 /// A side piece's solid: its regions, each run out along the pull to
 /// [`OVERSHOOT_MM`] past the block face, less what the run-outs give up to
 /// the halves where they pass a solid closer than a cutter
-/// ([`run_out_slabs`] against `clearance`, whose board leaves with the
+/// ([`run_out_slabs`] against the clearance, whose board leaves with the
 /// half that holds it); a shim's: its regions as they are.
-fn slide_solid(
-    s: &SlidePlan,
-    bb: &Aabb,
-    clearance: Option<(&Clearance, HalfPull)>,
-) -> Result<Mesh, GeometryError> {
+///
+/// The halves leave first ([`Mold::demold_step`]), so no half may hold
+/// board in a side piece's column: the top lifts through everything above
+/// its board. Where a run-out lies on the parting plane over a tongue the
+/// parting surface gives the top below it (the board over casing 1's yaw
+/// bracket, under the run-out over its lug), the run-out reaches down to
+/// the tongue's floor, over its own width (the bottom keeps no fin between
+/// it and the next run-out) and from the tongue out to the block face (its
+/// path stays a prism), and the side piece takes that board. A step-back
+/// slab runs through every run-out of the piece stacked on it (the pitch
+/// bracket's over the yoke's), so the half lifts the whole column.
+fn slide_solid(s: &SlidePlan, bb: &Aabb, fit: Option<&RunOuts>) -> Result<Mesh, GeometryError> {
     if !s.runs_out {
         return union_all(&s.regions.iter().map(block).collect::<Result<Vec<_>, _>>()?);
     }
     let a = (0..3)
         .max_by(|&i, &j| s.pull[i].abs().total_cmp(&s.pull[j].abs()))
         .unwrap_or(1);
+    // The horizontal axis across the pull (the run-outs' width).
+    let o = if a == 0 { 1 } else { 0 };
     let across: Vec<BoxFace> = SIDE_FACES.into_iter().filter(|f| f.axis != a).collect();
-    let mut given_up = Vec::new();
     let mut boxes = Vec::new();
+    let mut run_outs = Vec::new();
     for r in &s.regions {
         let (mut full, mut run_out) = (*r, *r);
         if s.pull[a] > 0.0 {
@@ -345,12 +395,48 @@ fn slide_solid(
             full.min[a] = bb.min[a] - OVERSHOOT_MM;
             (run_out.min[a], run_out.max[a]) = (bb.min[a], r.min[a]);
         }
-        if let Some((c, half_pull)) = clearance {
-            given_up.extend(run_out_slabs(&run_out, &across, c, half_pull));
-        }
-        boxes.push(block(&full)?);
+        boxes.push(full);
+        run_outs.push(run_out);
     }
-    let solid = union_all(&boxes)?;
+    let Some(fit) = fit else {
+        return union_all(&boxes.iter().map(block).collect::<Result<Vec<_>, _>>()?);
+    };
+    let mut reach_down = Vec::new();
+    for ro in &run_outs {
+        for t in fit.tongues {
+            // A tongue below the run-out's floor, under its footprint.
+            if t.max.z < ro.min.z
+                || t.min.z >= ro.min.z
+                || !overlaps(t, ro, o)
+                || !overlaps(t, ro, a)
+            {
+                continue;
+            }
+            let mut d = *ro;
+            d.min.z = t.min.z;
+            if s.pull[a] > 0.0 {
+                d.min[a] = t.min[a].max(ro.min[a]);
+            } else {
+                d.max[a] = t.max[a].min(ro.max[a]);
+            }
+            reach_down.push(d);
+        }
+    }
+    for d in &reach_down {
+        let mut full = *d;
+        if s.pull[a] > 0.0 {
+            full.max[a] = bb.max[a] + OVERSHOOT_MM;
+        } else {
+            full.min[a] = bb.min[a] - OVERSHOOT_MM;
+        }
+        boxes.push(full);
+    }
+    run_outs.extend(reach_down);
+    let given_up: Vec<Aabb> = run_outs
+        .iter()
+        .flat_map(|ro| run_out_slabs(ro, &across, fit.clearance, fit.half_pull, &run_outs))
+        .collect();
+    let solid = union_all(&boxes.iter().map(block).collect::<Result<Vec<_>, _>>()?)?;
     if given_up.is_empty() {
         return Ok(solid);
     }
