@@ -336,11 +336,12 @@ fn the_bottom_cannot_leave_shims_that_reach_into_its_board() {
 /// Where a step of the parting surface passes a core pin or a bracket
 /// pad's end closer than the cutter (casing 1's top half: the pitch pin
 /// 0.36 mm inside the yaw bracket's step, the pad's end 0.5 mm inside its
-/// own), and where a side piece's run-out passes casing 2's rounded body
-/// edge (the overmold's top: 0.008 mm), the half keeps a wall the cutter
-/// can leave: its thinnest wall across the mill's axis is at least the
-/// cutter's diameter, and the piece still leaves the cast part and the
-/// inserts.
+/// own), where a side piece's run-out passes casing 2's rounded body
+/// edge (the overmold's top: 0.008 mm), and where the yoke's run-out meets
+/// casing 1's lug disc edge-on (the overmold's bottom: 0.012 mm), the half
+/// keeps a wall the cutter can leave: its thinnest wall across the mill's
+/// axis is at least the cutter's diameter, and the piece still leaves the
+/// cast part, the inserts and the pieces still in place.
 #[test]
 fn steps_and_run_outs_leave_the_halves_walls_a_cutter_thick() {
     let design = resolve(
@@ -352,7 +353,7 @@ fn steps_and_run_outs_leave_the_halves_walls_a_cutter_thick() {
     )
     .unwrap();
     let (set, _) = molds_for("hs55");
-    for piece in ["stage1_casing_1_top", "stage2_top"] {
+    for piece in ["stage1_casing_1_top", "stage2_top", "stage2_bottom"] {
         let row = |kind: &str| {
             set.checks
                 .iter()

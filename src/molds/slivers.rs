@@ -20,7 +20,12 @@
 //!   back from a solid it passes ([`run_out_slabs`]): the halves get a
 //!   cutter of board there (casing 2's rounded body edge, 0.01 mm past the
 //!   run-out's end), through the piece's run-outs stacked on it (the half
-//!   lifts the whole column before the side piece leaves).
+//!   lifts the whole column before the side piece leaves). Where another
+//!   of the piece's run-outs lies against the face, what is beyond is the
+//!   piece's own path, not board: the slab stops short of those heights
+//!   (the yoke's run-out beside the one over casing 1's lug, whose disc it
+//!   meets edge-on: the bottom gets a cutter of board below the plane, the
+//!   side piece keeps its board above it).
 //!
 //! The thickness is measured as the wall check measures it: across the
 //! face, along its normal, on a grid of rays over the face.
@@ -334,7 +339,7 @@ pub(super) fn widening_slabs(step: &Aabb, c: &Clearance, pull: &Vector3<f64>) ->
 /// must form, so the halves may hold that board instead, where the half
 /// that holds a point of it (`half_pull`: that half's pull) leaves the
 /// cast part with it. Each slab runs up and down through the boxes of
-/// `stack` (the piece's run-outs) on its footprint, so the half lifts its
+/// `stack` (the piece's other run-outs) on its footprint, so the half lifts its
 /// whole column with no run-out left over it.
 pub(super) fn run_out_slabs(
     run_out: &Aabb,
@@ -349,9 +354,12 @@ pub(super) fn run_out_slabs(
         // new face; the face's slabs are kept only if all of them leave.
         let (mut from, mut slabs) = (*run_out, Vec::new());
         let cleared = (0..MAX_MOVES).try_for_each(|_| {
-            let Some(mut s) = step_back(&from, face, c) else {
+            let Some(mut s) = step_back(&from, face, c, stack) else {
                 return Err(true);
             };
+            // The next move measures the moved face only, over the heights
+            // this one moved it.
+            (from.min.z, from.max.z) = (s.min.z, s.max.z);
             stacked_through(&mut s, stack);
             if !sweeps_clear(&s, half_pull, c) {
                 return Err(false);
@@ -385,8 +393,15 @@ pub(super) fn overlaps(p: &Aabb, q: &Aabb, i: usize) -> bool {
 fn stacked_through(slab: &mut Aabb, stack: &[Aabb]) {
     loop {
         let (lo, hi) = (slab.min.z, slab.max.z);
+        // A box the slab reaches into only by its overlap behind the face
+        // is the run-out beside the face, not one stacked on the slab.
+        let footprint = *slab;
+        let deep = |i: usize, r: &Aabb| {
+            r.min[i] + OVERLAP_MM + FLUSH_MM < footprint.max[i]
+                && footprint.min[i] + OVERLAP_MM + FLUSH_MM < r.max[i]
+        };
         for r in stack {
-            if !(overlaps(r, slab, 0) && overlaps(r, slab, 1)) {
+            if !(deep(0, r) && deep(1, r)) {
                 continue;
             }
             if r.min.z <= slab.max.z && r.max.z > slab.max.z {
@@ -403,16 +418,53 @@ fn stacked_through(slab: &mut Aabb, stack: &[Aabb]) {
 }
 
 /// The slab a run-out gives up behind `face` of `from` so the board
-/// beyond is a cutter thick, or `None` when it already is.
-fn step_back(from: &Aabb, face: BoxFace, c: &Clearance) -> Option<Aabb> {
+/// beyond is a cutter thick, or `None` when it already is. What lies
+/// beyond the face in another of the piece's run-outs (`stack`) is the
+/// piece's own path, not board: it is not thin, and the slab stops short of
+/// the heights where such a run-out lies against the face (it would take
+/// that run-out's board, and the side piece's wall beside it, for the
+/// halves).
+fn step_back(from: &Aabb, face: BoxFace, c: &Clearance, stack: &[Aabb]) -> Option<Aabb> {
     let (a, o) = (face.axis, 1 - face.axis);
-    let (thin, thinnest, board) = thin_board(from, face, face.side, c.cutter_mm, c)?;
+    let at = face_at(from, face);
+    let beside: Vec<&Aabb> = stack
+        .iter()
+        .filter(|r| {
+            let x = at + face.side * OVERLAP_MM;
+            r.min[a] < x && x < r.max[a] && overlaps(r, from, o) && overlaps(r, from, 2)
+        })
+        .collect();
+    let own = |p: &Point3<f64>| {
+        let mut q = *p;
+        q[a] += face.side * OVERLAP_MM;
+        beside
+            .iter()
+            .any(|r| (0..3).all(|i| r.min[i] < q[i] && q[i] < r.max[i]))
+    };
+    let (mut thin, _, board) = thin_board(from, face, face.side, c.cutter_mm, c)?;
+    thin.retain(|(p, _)| !own(p));
+    let thinnest = thin.iter().map(|t| t.1).fold(f64::INFINITY, f64::min);
+    if !thinnest.is_finite() {
+        return None;
+    }
     let edges = (from.min[o], from.max[o]);
-    let (lo, hi) = thin_span(&thin, o, edges, |p| board(p).is_some());
+    let (lo, hi) = thin_span(&thin, o, edges, |p| board(p).is_some() && !own(p));
     let mut s = *from;
     s.min[o] = (lo - c.cutter_mm).max(edges.0);
     s.max[o] = (hi + c.cutter_mm).min(edges.1);
-    let at = face_at(from, face);
+    let (z_lo, z_hi) = thin
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), (p, _)| {
+            (l.min(p.z), h.max(p.z))
+        });
+    for r in &beside {
+        if z_hi <= r.min.z {
+            s.max.z = s.max.z.min(r.min.z);
+        }
+        if z_lo >= r.max.z {
+            s.min.z = s.min.z.max(r.max.z);
+        }
+    }
     let (to, past) = (
         at - face.side * (WIDEN_MARGIN_MM + c.cutter_mm - thinnest),
         at + face.side * OVERLAP_MM,
@@ -525,10 +577,34 @@ mod tests {
         let alone = run_out_slabs(&run_out, &faces, &c, &up, &[]);
         assert!(!alone.is_empty() && alone.iter().all(|s| s.max.z == run_out.max.z));
         // With the stack, every slab reaches the top of the run-out on it.
-        let slabs = run_out_slabs(&run_out, &faces, &c, &up, &[run_out, stacked]);
+        let slabs = run_out_slabs(&run_out, &faces, &c, &up, &[stacked]);
         assert!(!slabs.is_empty());
         for s in &slabs {
             assert_eq!((s.min.z, s.max.z), (run_out.min.z, stacked.max.z), "{s:?}");
+        }
+    }
+
+    #[test]
+    fn a_step_back_stops_short_of_a_run_out_beside_its_face() {
+        // A body 0.01 mm beyond a run-out's +x face, and another run-out of
+        // the piece against that face over its upper half (z 0 to 4): only
+        // the lower half's board is thin, and only there does it step back.
+        let body = cuboid(Point3::new(10.01, -5.0, -5.0), Point3::new(15.0, 5.0, 5.0)).unwrap();
+        let taken = TriangleSoup::new(&body);
+        let block = aabb([-20.0; 3], [20.0; 3]);
+        let c = Clearance {
+            taken: &taken,
+            cutter_mm: CUTTER,
+            block: &block,
+        };
+        let run_out = aabb([0.0, -8.0, -4.0], [10.0, 8.0, 4.0]);
+        let beside = aabb([10.0, -8.0, 0.0], [12.0, 8.0, 4.0]);
+        let faces = [BoxFace { axis: 0, side: 1.0 }];
+        let up = |_: &Point3<f64>| Vector3::z();
+        let slabs = run_out_slabs(&run_out, &faces, &c, &up, &[beside]);
+        assert!(!slabs.is_empty());
+        for s in &slabs {
+            assert_eq!((s.min.z, s.max.z), (run_out.min.z, beside.min.z), "{s:?}");
         }
     }
 }

@@ -432,9 +432,14 @@ fn slide_solid(s: &SlidePlan, bb: &Aabb, fit: Option<&RunOuts>) -> Result<Mesh, 
         boxes.push(full);
     }
     run_outs.extend(reach_down);
-    let given_up: Vec<Aabb> = run_outs
-        .iter()
-        .flat_map(|ro| run_out_slabs(ro, &across, fit.clearance, fit.half_pull, &run_outs))
+    let given_up: Vec<Aabb> = (0..run_outs.len())
+        .flat_map(|i| {
+            let others: Vec<Aabb> = (0..run_outs.len())
+                .filter(|&j| j != i)
+                .map(|j| run_outs[j])
+                .collect();
+            run_out_slabs(&run_outs[i], &across, fit.clearance, fit.half_pull, &others)
+        })
         .collect();
     let solid = union_all(&boxes.iter().map(block).collect::<Result<Vec<_>, _>>()?)?;
     if given_up.is_empty() {
