@@ -12,15 +12,20 @@ use modgen::molds::{build_molds, MoldOptions, MoldStage, PieceKind};
 use modgen::parts::build_module;
 use std::process::Command;
 
-fn molds_for(servo: &str) -> (modgen::molds::MoldSet, modgen::parts::ModuleParts) {
-    let design = resolve(
+/// The resolved design of the built-in catalog with `servo`.
+fn design_for(servo: &str) -> modgen::design::ResolvedDesign {
+    resolve(
         &DesignInput {
             servo: Some(servo.into()),
             ..Default::default()
         },
         &load_builtin().unwrap(),
     )
-    .unwrap();
+    .unwrap()
+}
+
+fn molds_for(servo: &str) -> (modgen::molds::MoldSet, modgen::parts::ModuleParts) {
+    let design = design_for(servo);
     let parts = build_module(&design).unwrap();
     let set = build_molds(&design, &parts, &MoldOptions::default()).unwrap();
     (set, parts)
@@ -299,14 +304,7 @@ fn every_piece_demolds_along_its_pull() {
 /// plan's shims (ending at the cross faces) it passes.
 #[test]
 fn the_bottom_cannot_leave_shims_that_reach_into_its_board() {
-    let design = resolve(
-        &DesignInput {
-            servo: Some("hs55".into()),
-            ..Default::default()
-        },
-        &load_builtin().unwrap(),
-    )
-    .unwrap();
+    let design = design_for("hs55");
     let mut parts = build_module(&design).unwrap();
     let bottom = |parts: &modgen::parts::ModuleParts| {
         build_molds(&design, parts, &MoldOptions::default())
@@ -344,14 +342,7 @@ fn the_bottom_cannot_leave_shims_that_reach_into_its_board() {
 /// cast part, the inserts and the pieces still in place.
 #[test]
 fn steps_and_run_outs_leave_the_halves_walls_a_cutter_thick() {
-    let design = resolve(
-        &DesignInput {
-            servo: Some("hs55".into()),
-            ..Default::default()
-        },
-        &load_builtin().unwrap(),
-    )
-    .unwrap();
+    let design = design_for("hs55");
     let (set, _) = molds_for("hs55");
     for piece in ["stage1_casing_1_top", "stage2_top", "stage2_bottom"] {
         let row = |kind: &str| {

@@ -488,6 +488,27 @@ mod tests {
         }
     }
 
+    /// The block all the tests' slabs stay in.
+    const BLOCK: Aabb = Aabb {
+        min: Point3::new(-20.0, -20.0, -20.0),
+        max: Point3::new(20.0, 20.0, 20.0),
+    };
+
+    /// What a slab keeps a cutter clear of, in [`BLOCK`].
+    fn clearance(taken: &TriangleSoup) -> Clearance<'_> {
+        Clearance {
+            taken,
+            cutter_mm: CUTTER,
+            block: &BLOCK,
+        }
+    }
+
+    /// A body 0.01 mm beyond a run-out's +x face at x = 10.
+    fn body_beyond_x10() -> TriangleSoup {
+        let body = cuboid(Point3::new(10.01, -5.0, -5.0), Point3::new(15.0, 5.0, 5.0)).unwrap();
+        TriangleSoup::new(&body)
+    }
+
     /// A pin along y 0.35 mm inside a step's +x face.
     fn pin() -> crate::geometry::Mesh {
         cylinder_between(Axis::Y, Point3::origin(), 1.65, -10.0, 10.0).unwrap()
@@ -496,12 +517,7 @@ mod tests {
     #[test]
     fn a_step_face_near_a_pin_widens_the_board_to_a_cutter() {
         let taken = TriangleSoup::new(&pin());
-        let block = aabb([-20.0; 3], [20.0; 3]);
-        let c = Clearance {
-            taken: &taken,
-            cutter_mm: CUTTER,
-            block: &block,
-        };
+        let c = clearance(&taken);
         let step = aabb([-5.0, -5.0, -3.0], [2.0, 5.0, 0.0]);
         let slabs = widening_slabs(&step, &c, &Vector3::z());
         let reach = slabs.iter().map(|s| s.max.x).fold(step.max.x, f64::max);
@@ -528,12 +544,7 @@ mod tests {
         // would lock the top half.
         let ledge = cuboid(Point3::new(2.5, -5.0, 1.0), Point3::new(8.0, 5.0, 2.0)).unwrap();
         let taken = TriangleSoup::new(&union(&pin(), &ledge).unwrap());
-        let block = aabb([-20.0; 3], [20.0; 3]);
-        let c = Clearance {
-            taken: &taken,
-            cutter_mm: CUTTER,
-            block: &block,
-        };
+        let c = clearance(&taken);
         let step = aabb([-5.0, -5.0, -3.0], [2.0, 5.0, 0.0]);
         assert!(widening_slabs(&step, &c, &Vector3::z()).is_empty());
     }
@@ -541,14 +552,8 @@ mod tests {
     #[test]
     fn a_run_out_steps_back_from_a_solid_it_passes() {
         // A body 0.01 mm beyond a run-out's +x face.
-        let body = cuboid(Point3::new(10.01, -5.0, -5.0), Point3::new(15.0, 5.0, 5.0)).unwrap();
-        let taken = TriangleSoup::new(&body);
-        let block = aabb([-20.0; 3], [20.0; 3]);
-        let c = Clearance {
-            taken: &taken,
-            cutter_mm: CUTTER,
-            block: &block,
-        };
+        let taken = body_beyond_x10();
+        let c = clearance(&taken);
         let run_out = aabb([0.0, -8.0, -4.0], [10.0, 8.0, 4.0]);
         let faces = [BoxFace { axis: 0, side: 1.0 }];
         let slabs = run_out_slabs(&run_out, &faces, &c, &|_| Vector3::z(), &[]);
@@ -560,14 +565,8 @@ mod tests {
     fn a_step_back_runs_through_the_run_outs_stacked_on_it() {
         // The body 0.01 mm beyond a run-out's +x face, and a second run-out
         // of the piece standing on the first over the whole span.
-        let body = cuboid(Point3::new(10.01, -5.0, -5.0), Point3::new(15.0, 5.0, 5.0)).unwrap();
-        let taken = TriangleSoup::new(&body);
-        let block = aabb([-20.0; 3], [20.0; 3]);
-        let c = Clearance {
-            taken: &taken,
-            cutter_mm: CUTTER,
-            block: &block,
-        };
+        let taken = body_beyond_x10();
+        let c = clearance(&taken);
         let run_out = aabb([0.0, -8.0, -4.0], [10.0, 8.0, 4.0]);
         let stacked = aabb([0.0, -8.0, 3.0], [10.0, 8.0, 7.0]);
         let faces = [BoxFace { axis: 0, side: 1.0 }];
@@ -589,14 +588,8 @@ mod tests {
         // A body 0.01 mm beyond a run-out's +x face, and another run-out of
         // the piece against that face over its upper half (z 0 to 4): only
         // the lower half's board is thin, and only there does it step back.
-        let body = cuboid(Point3::new(10.01, -5.0, -5.0), Point3::new(15.0, 5.0, 5.0)).unwrap();
-        let taken = TriangleSoup::new(&body);
-        let block = aabb([-20.0; 3], [20.0; 3]);
-        let c = Clearance {
-            taken: &taken,
-            cutter_mm: CUTTER,
-            block: &block,
-        };
+        let taken = body_beyond_x10();
+        let c = clearance(&taken);
         let run_out = aabb([0.0, -8.0, -4.0], [10.0, 8.0, 4.0]);
         let beside = aabb([10.0, -8.0, 0.0], [12.0, 8.0, 4.0]);
         let faces = [BoxFace { axis: 0, side: 1.0 }];

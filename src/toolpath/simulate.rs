@@ -393,14 +393,7 @@ impl Capsule {
             }
         }
         if let Some(c) = &self.corners {
-            for e in 0..4 {
-                let (a, b) = (c[e], c[(e + 1) % 4]);
-                if (a[1] - cy) * (b[1] - cy) <= 0.0 && a[1] != b[1] {
-                    let x = a[0] + (cy - a[1]) / (b[1] - a[1]) * (b[0] - a[0]);
-                    lo = lo.min(x);
-                    hi = hi.max(x);
-                }
-            }
+            side_crossings(c, cy, &mut lo, &mut hi);
         }
         (lo <= hi).then_some((lo, hi))
     }
@@ -427,18 +420,23 @@ impl Capsule {
                 lo = lo.min(p[0]);
                 hi = hi.max(p[0]);
             }
-            for cy in [y_lo, y_hi] {
-                for e in 0..4 {
-                    let (a, b) = (c[e], c[(e + 1) % 4]);
-                    if (a[1] - cy) * (b[1] - cy) <= 0.0 && a[1] != b[1] {
-                        let x = a[0] + (cy - a[1]) / (b[1] - a[1]) * (b[0] - a[0]);
-                        lo = lo.min(x);
-                        hi = hi.max(x);
-                    }
-                }
-            }
+            side_crossings(c, y_lo, &mut lo, &mut hi);
+            side_crossings(c, y_hi, &mut lo, &mut hi);
         }
         (lo <= hi).then_some((lo, hi))
+    }
+}
+
+/// Widens [`lo`, `hi`] to the x where the band's sides (between its
+/// `corners`, in order round it) cross the line y = `cy`.
+fn side_crossings(corners: &[[f64; 2]; 4], cy: f64, lo: &mut f64, hi: &mut f64) {
+    for e in 0..4 {
+        let (a, b) = (corners[e], corners[(e + 1) % 4]);
+        if (a[1] - cy) * (b[1] - cy) <= 0.0 && a[1] != b[1] {
+            let x = a[0] + (cy - a[1]) / (b[1] - a[1]) * (b[0] - a[0]);
+            *lo = lo.min(x);
+            *hi = hi.max(x);
+        }
     }
 }
 
